@@ -1,0 +1,195 @@
+"""Assemble the cell's MjSpec from device models placed by the scenario's layout.
+
+Each device file in models/ is attached with a prefix per instance (`r1/`, `cv1/`, `mc1/`,
+`pal1/`); the gripper is attached at the robot's flange site (`r1/gA/`). Parts are a pool of
+free bodies parked in a store outside the cell until the infeed releases them, so the model never
+changes size during a run. Welds between each gripper and each part are declared inactive; the
+plant activates one when a grasp is sensed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from cell.build.frames import yaw_quat
+from cell.errors import ModelError
+from cell.scenario import Scenario
+
+MODELS_DIR = Path(__file__).resolve().parents[2] / "models"
+
+PEDESTAL_HALF_XY_M = 0.16        # robot pedestal footprint, chosen: wider than the arm6 base
+PARK_ORIGIN_XY_M = (-2.5, 2.5)   # the parts store, outside every layout's reach
+PARK_PITCH_M = 0.12
+SLOT_SENSOR_THICKNESS_M = 0.004  # touch-sensor volume just above the pallet board
+WELD_SOLREF = (0.006, 1.0)       # MUJOCO-NOTES: 0.004-0.01 holds a part to < 0.6 mm at 3 m/s
+
+
+@dataclass(frozen=True)
+class ToolNames:
+    """The names of one gripper's parts inside its model (before the instance prefix)."""
+    tcp: str
+    actuator: str
+    sensors: tuple[str, ...]     # pad touch sensors, or the cup's touch sensor
+    position: str | None         # finger jointpos sensor (None for a vacuum cup)
+    vacuum: bool
+
+
+GRIPPERS: dict[str, tuple[str, dict[str, ToolNames]]] = {
+    "parallel": ("gripper_parallel", {
+        "gA": ToolNames("tcp", "fingers", ("pad_l", "pad_r"), "finger_pos", False)}),
+    "vacuum": ("gripper_vacuum", {
+        "gA": ToolNames("tcp", "cup", ("cup_touch",), None, True)}),
+    "double": ("gripper_double", {
+        "gA": ToolNames("tcp_a", "a_fingers", ("a_pad_l", "a_pad_r"), "a_finger_pos", False),
+        "gB": ToolNames("tcp_b", "b_fingers", ("b_pad_l", "b_pad_r"), "b_finger_pos", False)}),
+}
+
+
+def device_spec(kind: str) -> mujoco.MjSpec:
+    """Load models/<kind>/<kind>.xml as an MjSpec."""
+    path = MODELS_DIR / kind / f"{kind}.xml"
+    if not path.exists():
+        known = ", ".join(sorted(p.name for p in MODELS_DIR.iterdir() if p.is_dir()))
+        raise ModelError(f"{path}: no such device model (known: {known})")
+    try:
+        return mujoco.MjSpec.from_file(str(path))
+    except ValueError as exc:
+        raise ModelError(f"{path}: {exc}") from None
+
+
+def part_pool_size(scenario: Scenario) -> int:
+    """Parts that can be in the cell at once: belt queue, pallet, robot, fixture, spares."""
+    return scenario.arrivals.max_queue + scenario.pallet.rows * scenario.pallet.cols + 6
+
+
+def park_position(i: int, half_height: float) -> np.ndarray:
+    """Where pool part i rests in the store."""
+    x0, y0 = PARK_ORIGIN_XY_M
+    return np.array([x0 - (i % 10) * PARK_PITCH_M, y0 + (i // 10) * PARK_PITCH_M, half_height])
+
+
+def part_half_extents(scenario: Scenario) -> np.ndarray:
+    """Half extents (x, y, z) of the part's bounding box."""
+    size = scenario.part.size_m
+    if scenario.part.shape == "box":
+        return np.array(size[:3], dtype=float) / 2
+    d, h = size[0], size[1]
+    return np.array([d / 2, d / 2, h / 2])
+
+
+def build_spec(scenario: Scenario) -> mujoco.MjSpec:
+    """The whole cell as an MjSpec (not yet compiled)."""
+    run = scenario.run
+    spec = mujoco.MjSpec()
+    spec.modelname = scenario.name
+    spec.option.timestep = run.physics_dt_s
+    spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    spec.option.enableflags |= mujoco.mjtEnableBit.mjENBL_SLEEP
+    spec.visual.global_.offwidth = 640
+    spec.visual.global_.offheight = 480
+    world = spec.worldbody
+    world.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[4, 4, 0.05],
+                   rgba=[0.55, 0.57, 0.6, 1])
+    world.add_light(name="sun", pos=[0, 0, 4], dir=[0, 0, -1], directional=True)
+
+    _add_robot(spec, scenario)
+    _add_device(spec, "conveyor", scenario.conveyor.name, scenario.conveyor.pick_xyz,
+                scenario.conveyor.yaw_deg)
+    _add_device(spec, "machining_centre", scenario.machine.name, scenario.machine.xyz,
+                scenario.machine.yaw_deg)
+    _add_pallet(spec, scenario)
+    _add_parts(spec, scenario)
+    return spec
+
+
+def _frame(spec: mujoco.MjSpec, xyz, yaw_deg: float) -> mujoco.MjsFrame:
+    return spec.worldbody.add_frame(pos=list(xyz), quat=yaw_quat(np.radians(yaw_deg)))
+
+
+def _add_device(spec: mujoco.MjSpec, kind: str, name: str, xyz, yaw_deg: float) -> None:
+    spec.attach(device_spec(kind), prefix=f"{name}/", frame=_frame(spec, xyz, yaw_deg))
+
+
+def _add_robot(spec: mujoco.MjSpec, scenario: Scenario) -> None:
+    robot = scenario.robot
+    base = np.array(robot.base_xyz, dtype=float)
+    if robot.pedestal and base[2] > 0.0:
+        h = base[2] / 2
+        spec.worldbody.add_geom(name=f"{robot.name}/pedestal", type=mujoco.mjtGeom.mjGEOM_BOX,
+                                pos=[base[0], base[1], h],
+                                size=[PEDESTAL_HALF_XY_M, PEDESTAL_HALF_XY_M, h],
+                                rgba=[0.3, 0.3, 0.32, 1])
+    spec.attach(device_spec(robot.model), prefix=f"{robot.name}/",
+                frame=_frame(spec, base, robot.base_yaw_deg))
+    kind, _ = GRIPPERS[scenario.gripper.kind]
+    flange = spec.site(f"{robot.name}/flange")
+    if flange is None:
+        raise ModelError(f"models/{robot.model}: the robot has no 'flange' site")
+    spec.attach(device_spec(kind), prefix=f"{robot.name}/g/", site=flange)
+
+
+def _add_pallet(spec: mujoco.MjSpec, scenario: Scenario) -> None:
+    pal = scenario.pallet
+    _add_device(spec, "pallet", pal.name, pal.xyz, pal.yaw_deg)
+    body = spec.body(f"{pal.name}/pallet")
+    board_top = _board_top(spec, pal.name)
+    half = part_half_extents(scenario)
+    for k, (x, y) in enumerate(slot_offsets(scenario)):
+        site = body.add_site(name=f"{pal.name}/slot{k}", type=mujoco.mjtGeom.mjGEOM_BOX,
+                             pos=[x, y, board_top + SLOT_SENSOR_THICKNESS_M / 2],
+                             size=[half[0] * 0.8, half[1] * 0.8, SLOT_SENSOR_THICKNESS_M],
+                             rgba=[0.2, 0.8, 0.2, 0.3], group=4)
+        spec.add_sensor(name=f"{pal.name}/slot{k}", type=mujoco.mjtSensor.mjSENS_TOUCH,
+                        objtype=mujoco.mjtObj.mjOBJ_SITE, objname=site.name)
+
+
+def _board_top(spec: mujoco.MjSpec, name: str) -> float:
+    site = spec.site(f"{name}/board_top")
+    if site is not None:
+        return float(site.pos[2])
+    return 0.80  # CONTRACT: pallet board top at z = 0.80 in the pallet frame
+
+
+def slot_offsets(scenario: Scenario) -> list[tuple[float, float]]:
+    """Slot centres in the pallet frame, row-major from the robot's side."""
+    pal = scenario.pallet
+    px, py = pal.pitch_m
+    out = []
+    for r in range(pal.rows):
+        for c in range(pal.cols):
+            out.append(((c - (pal.cols - 1) / 2) * px, (r - (pal.rows - 1) / 2) * py))
+    return out
+
+
+def _add_parts(spec: mujoco.MjSpec, scenario: Scenario) -> None:
+    part = scenario.part
+    half = part_half_extents(scenario)
+    _, tools = GRIPPERS[scenario.gripper.kind]
+    robot = scenario.robot.name
+    for i in range(part_pool_size(scenario)):
+        body = spec.worldbody.add_body(name=f"part{i}", pos=park_position(i, half[2]).tolist())
+        body.add_freejoint(name=f"part{i}")
+        if part.shape == "box":
+            geom = body.add_geom(name=f"part{i}", type=mujoco.mjtGeom.mjGEOM_BOX,
+                                 size=half.tolist())
+        else:
+            geom = body.add_geom(name=f"part{i}", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+                                 size=[half[0], half[2], 0])
+        geom.mass = part.mass_kg
+        geom.friction = [part.friction, 0.005, 0.0001]
+        geom.rgba = RAW_RGBA
+        geom.condim = 4
+        for tool in tools:
+            spec.add_equality(type=mujoco.mjtEq.mjEQ_WELD, name=f"{robot}/{tool}/hold{i}",
+                              name1=f"{robot}/g/gripper", name2=f"part{i}",
+                              objtype=mujoco.mjtObj.mjOBJ_BODY, active=False,
+                              solref=list(WELD_SOLREF))
+
+
+RAW_RGBA = [0.80, 0.55, 0.25, 1.0]       # raw part: bronze-coloured casting
+FINISHED_RGBA = [0.75, 0.78, 0.82, 1.0]  # finished part: bright machined steel
+SCRAP_RGBA = [0.7, 0.15, 0.15, 1.0]

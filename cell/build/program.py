@@ -1,0 +1,155 @@
+"""The robot's program: taught points derived from the station poses, and the named jobs.
+
+Points are tool-centre-point poses world_T_tcp, taught above and at each station (via points for
+obstacle avoidance are written here, in the program, not hidden in the planner):
+`pick_above`, `pick`, `mc_approach` (outside the machine door), `mc_above`, `mc_fixture`,
+`slot<k>_above`, `slot<k>`, and the joint-space point `home`. Every point is checked with IK at
+load: a station out of reach is an error naming the scenario key.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from cell.build.assemble import part_half_extents
+from cell.build.cellmap import CellMap, site_pose
+from cell.build.frames import pose, rot_x, rot_z
+from cell.errors import ScenarioError, UnreachableError
+from cell.kinematics import DHRobot, arm6_robot
+from cell.scenario import Scenario
+from controllers.robot_jobs import Job, Move
+
+PLACE_GAP_M = 0.002         # release a part this far above the pallet board
+SEAT_GAP_M = 0.001          # ... and above the fixture seat
+CARRY_CLEARANCE_M = 0.03    # a carried part's underside clears the fixture jaws by this
+
+
+@dataclass(frozen=True)
+class Program:
+    """Everything the robot controller is configured with."""
+    robot: DHRobot                  # base in the world, tool = gA
+    tools: dict[str, np.ndarray]    # flange_T_tcp per tool
+    points: dict[str, np.ndarray]   # name -> world_T_tcp (4x4) or joint vector (6,)
+    jobs: dict[str, Job]
+    zones: dict[str, tuple[np.ndarray, np.ndarray]]
+    point_keys: dict[str, str]      # point -> the scenario key it derives from
+
+
+def _down(yaw: float) -> np.ndarray:
+    """TCP z axis pointing down (approach from above), x axis at `yaw` about the world z."""
+    return rot_z(yaw) @ rot_x(np.pi)
+
+
+def robot_base(cmap: CellMap, data: mujoco.MjData, robot_name: str) -> np.ndarray:
+    """world_T_base of the robot from the compiled model (its root body frame)."""
+    body = mujoco.mj_name2id(cmap.model, mujoco.mjtObj.mjOBJ_BODY, f"{robot_name}/arm6")
+    T = np.eye(4)
+    T[:3, :3] = data.xmat[body].reshape(3, 3)
+    T[:3, 3] = data.xpos[body]
+    return T
+
+
+def build_program(scenario: Scenario, cmap: CellMap) -> Program:
+    """Taught points and jobs for the scenario's cell; raises ScenarioError when out of reach."""
+    m = cmap.model
+    data = mujoco.MjData(m)
+    mujoco.mj_kinematics(m, data)
+    world_T_base = robot_base(cmap, data, scenario.robot.name)
+    world_T_flange = site_pose(data, cmap.flange_site)
+    tools = {name: np.linalg.inv(world_T_flange) @ site_pose(data, t.tcp_site)
+             for name, t in cmap.tools.items()}
+    robot = arm6_robot(base=world_T_base, tool=tools["gA"])
+    half = part_half_extents(scenario)
+    base_xy = world_T_base[:2, 3]
+
+    def yaw_to(p: np.ndarray) -> float:
+        return float(np.arctan2(p[1] - base_xy[1], p[0] - base_xy[0]))
+
+    points: dict[str, np.ndarray] = {"home": cmap.home_q.copy()}
+    keys: dict[str, str] = {"home": "robot.model"}
+    lift = scenario.robot.approach_height_m
+
+    pick_T = site_pose(data, cmap.pick_site)
+    along = pick_T[:3, 0]                      # belt travel direction
+    pick = pick_T[:3, 3] - along * half[0] + np.array([0, 0, half[2]])
+    yaw = yaw_to(pick)
+    points["pick"] = pose(_down(yaw), pick)
+    points["pick_above"] = pose(_down(yaw), pick + [0, 0, lift])
+    keys.update(pick="conveyor.pick_xyz", pick_above="conveyor.pick_xyz")
+
+    fixture = data.site_xpos[cmap.fixture_site].copy()
+    approach = data.site_xpos[cmap.approach_site].copy()
+    seat = fixture + [0, 0, half[2] + SEAT_GAP_M]
+    carry_z = seat[2] + 2 * half[2] + CARRY_CLEARANCE_M
+    yaw = yaw_to(fixture)
+    points["mc_fixture"] = pose(_down(yaw), seat)
+    points["mc_above"] = pose(_down(yaw), [fixture[0], fixture[1], carry_z])
+    points["mc_approach"] = pose(_down(yaw), [approach[0], approach[1], carry_z])
+    keys.update(mc_fixture="machine.xyz", mc_above="machine.xyz", mc_approach="machine.xyz")
+
+    for k, site in enumerate(cmap.slot_sites):
+        top = data.site_xpos[site].copy()
+        centre = top + [0, 0, half[2] + PLACE_GAP_M]
+        yaw = yaw_to(centre)
+        points[f"slot{k}"] = pose(_down(yaw), centre)
+        points[f"slot{k}_above"] = pose(_down(yaw), centre + [0, 0, lift])
+        keys[f"slot{k}"] = keys[f"slot{k}_above"] = "pallet.xyz"
+
+    jobs = _jobs(scenario, len(cmap.slot_sites))
+    _check_reach(scenario, robot, tools, points, jobs, keys)
+    zones = {scenario.machine.name: _machine_zone(cmap, data)}
+    return Program(robot=robot, tools=tools, points=points, jobs=jobs, zones=zones, point_keys=keys)
+
+
+def _jobs(scenario: Scenario, n_slots: int) -> dict[str, Job]:
+    move = scenario.robot.motion                 # "joint" or "slew" between stations
+    double = scenario.gripper.kind == "double"
+    raw, done = ("gA", "gB") if double else ("gA", "gA")
+    jobs = [
+        Job("home", (Move(move, "home"),), raw),
+        Job("pick", (Move(move, "pick_above"), Move("linear", "pick")), raw),
+        Job("pick_retract", (Move("linear", "pick_above"),), raw),
+        Job("wait_machine", (Move(move, "mc_approach"),), done),
+        Job("load", (Move(move, "mc_approach"), Move("linear", "mc_above"),
+                     Move("linear", "mc_fixture")), raw),
+        Job("load_retract", (Move("linear", "mc_above"), Move("linear", "mc_approach")), raw),
+        Job("unload", (Move(move, "mc_approach"), Move("linear", "mc_above"),
+                       Move("linear", "mc_fixture")), done),
+        Job("unload_retract", (Move("linear", "mc_above"), Move("linear", "mc_approach")), done),
+    ]
+    for k in range(n_slots):
+        jobs.append(Job(f"place.{k}", (Move(move, f"slot{k}_above"), Move("linear", f"slot{k}")), done))
+        jobs.append(Job(f"place_retract.{k}", (Move("linear", f"slot{k}_above"),), done))
+    return {j.name: j for j in jobs}
+
+
+def _check_reach(scenario: Scenario, robot: DHRobot, tools: dict[str, np.ndarray],
+                 points: dict[str, np.ndarray], jobs: dict[str, Job], keys: dict[str, str]) -> None:
+    """Every Cartesian point of every job has an IK solution within the joint limits."""
+    for job in jobs.values():
+        r = robot.with_tool(tools[job.tool])
+        for mv in job.moves:
+            target = points[mv.point]
+            if target.shape != (4, 4):
+                continue
+            try:
+                r.ik(target)
+            except UnreachableError as exc:
+                raise ScenarioError(
+                    f"{scenario.source or scenario.name}: {keys[mv.point]}: point '{mv.point}' of job "
+                    f"'{job.name}' ({job.tool}) is out of reach of {scenario.robot.name}: {exc}") from None
+
+
+def _machine_zone(cmap: CellMap, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
+    """An axis-aligned box around the machine's collision geoms: the robot is 'clear' outside it."""
+    lo, hi = np.full(3, np.inf), np.full(3, -np.inf)
+    m = cmap.model
+    for g in range(m.ngeom):
+        if m.geom_bodyid[g] in cmap.machine_bodies and m.geom_contype[g] | m.geom_conaffinity[g]:
+            r = m.geom_rbound[g]
+            lo = np.minimum(lo, data.geom_xpos[g] - r)
+            hi = np.maximum(hi, data.geom_xpos[g] + r)
+    return lo, hi

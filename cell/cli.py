@@ -1,0 +1,105 @@
+"""The `workcell` command line: run, check, sequence, replay, bench, robot demo.
+
+Every `CellError` becomes one line on stderr and exit code 2; no traceback reaches the user for
+bad input.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from cell.errors import CellError
+
+EXIT_BAD_INPUT = 2
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="workcell",
+        description="Simulate an industrial robot work cell in MuJoCo and report its cycle time.")
+    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    run = sub.add_parser("run", help="run a scenario headless and print the cycle-time report")
+    run.add_argument("scenario", nargs="?", help="scenario file or name (default: robot_centred)")
+    run.add_argument("--parts", type=int, help="stop after N finished parts")
+    run.add_argument("--duration", type=float, metavar="S", help="stop after S simulated seconds")
+    run.add_argument("--seed", type=int, help="random seed (arrivals, events)")
+    run.add_argument("--json", metavar="PATH|-", help="write the report as JSON ('-' for stdout)")
+    run.add_argument("--rrd", metavar="PATH", help="write a Rerun recording of the run")
+    run.add_argument("--timeline", metavar="PNG", help="draw the cell's Gantt timeline to a PNG")
+    run.add_argument("--quiet", action="store_true", help="no progress bar")
+
+    chk = sub.add_parser("check", help="validate a scenario (keys, types, ranges, reach)")
+    chk.add_argument("scenario", nargs="?")
+
+    seq = sub.add_parser("sequence", help="print the cell controller's state table")
+    seq.add_argument("scenario", nargs="?")
+
+    rep = sub.add_parser("replay", help="open a Rerun recording in the viewer")
+    rep.add_argument("path")
+    rep.add_argument("--web", action="store_true", help="serve the web viewer on 127.0.0.1")
+    rep.add_argument("--port", type=int, default=9090)
+
+    robot = sub.add_parser("robot", help="the robot alone")
+    robot_sub = robot.add_subparsers(dest="robot_command", required=True, metavar="ROBOT_COMMAND")
+    demo = robot_sub.add_parser("demo", help="move arm6 through a taught program and print it")
+    demo.add_argument("--motion", choices=("slew", "joint", "linear"), default="joint")
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    try:
+        return _dispatch(args)
+    except CellError as exc:
+        print(f"workcell: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("workcell: interrupted", file=sys.stderr)
+        return 130
+
+
+def _dispatch(args: argparse.Namespace) -> int:
+    if args.command == "run":
+        return _run(args)
+    if args.command == "check":
+        from cell.check import check_scenario
+        print(check_scenario(args.scenario))
+        return 0
+    if args.command == "sequence":
+        from cell.build import describe_sequence
+        print(describe_sequence(args.scenario))
+        return 0
+    if args.command == "replay":
+        from cell.recording.replay import replay
+        replay(Path(args.path), web=args.web, port=args.port)
+        return 0
+    if args.command == "robot":
+        from cell.demo import robot_demo
+        print(robot_demo(args.motion))
+        return 0
+    raise AssertionError(args.command)
+
+
+def _run(args: argparse.Namespace) -> int:
+    from cell.report import format_report
+    from cell.runner import run_scenario
+    report = run_scenario(args.scenario, parts=args.parts, duration_s=args.duration,
+                          seed=args.seed, rrd=args.rrd, progress=not args.quiet and sys.stderr.isatty())
+    if args.json == "-":
+        json.dump(report, sys.stdout, indent=2)
+        print()
+    else:
+        print(format_report(report))
+        if args.json:
+            try:
+                Path(args.json).write_text(json.dumps(report, indent=2))
+            except OSError as exc:
+                raise CellError(f"{args.json}: cannot write the JSON report: {exc.strerror}") from None
+    if args.timeline:
+        from cell.timeline import draw_timeline
+        draw_timeline(report, Path(args.timeline))
+    return 0

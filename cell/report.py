@@ -1,0 +1,125 @@
+"""The run report: cycle time, throughput, utilization, interlock waits, and how it prints.
+
+Cycle time is the time between successive finished parts leaving the cell (the first part's is
+measured from its release, so a one-part run has a cycle time too); `lead_time_s` is each part's
+time from release to completion. The JSON keys are a contract users script against: extend them,
+never rename them.
+"""
+
+from __future__ import annotations
+
+import io
+from typing import Any
+
+import numpy as np
+from rich.console import Console
+from rich.table import Table
+
+from cell.sim.parts import Ledger
+
+
+def stats(values: list[float]) -> dict[str, float | None]:
+    """mean, p50, p95, min, max of a list (None when empty)."""
+    if not values:
+        return {"mean": None, "p50": None, "p95": None, "min": None, "max": None}
+    a = np.asarray(values, dtype=float)
+    return {"mean": float(a.mean()), "p50": float(np.percentile(a, 50)),
+            "p95": float(np.percentile(a, 95)), "min": float(a.min()), "max": float(a.max())}
+
+
+def cycle_times(ledger: Ledger) -> list[float]:
+    """Intervals between successive completions (first one from the first part's release)."""
+    done = sorted(p.completed_s for p in ledger.parts if p.completed_s is not None)
+    if not done:
+        return []
+    first_release = min(p.released_s for p in ledger.parts)
+    return [done[0] - first_release] + list(np.diff(done))
+
+
+def steady_cycle_times(ledger: Ledger) -> list[float]:
+    """Cycle times without the first part's (which includes the cell's start-up)."""
+    return cycle_times(ledger)[1:]
+
+
+def build_report(*, scenario: str, ledger: Ledger, sim_time_s: float, wall_time_s: float,
+                 utilization: dict[str, dict[str, float]], interlock_waits_s: dict[str, float],
+                 analytic_cycle_time_s: float, analytic_breakdown: dict[str, float],
+                 events: list[dict[str, Any]], extra: dict[str, Any] | None = None) -> dict[str, Any]:
+    """The report as a JSON-ready dict (see the module docstring for the contract)."""
+    counts = ledger.counts()
+    ct = cycle_times(ledger)
+    steady = ct[1:] if len(ct) > 1 else ct
+    completed = counts["parts_completed"]
+    report: dict[str, Any] = {
+        "scenario": scenario,
+        **counts,
+        "sim_time_s": sim_time_s,
+        "wall_time_s": wall_time_s,
+        "realtime_factor": sim_time_s / wall_time_s if wall_time_s > 0 else None,
+        "cycle_time_s": stats(steady),
+        "first_part_s": ct[0] if ct else None,
+        "lead_time_s": stats([p.completed_s - p.released_s for p in ledger.parts
+                              if p.completed_s is not None]),
+        "throughput_per_hour": (3600.0 / float(np.mean(steady)) if steady else 0.0),
+        "throughput_run_per_hour": completed / sim_time_s * 3600.0 if sim_time_s > 0 else 0.0,
+        "utilization": utilization,
+        "interlock_waits_s": interlock_waits_s,
+        "analytic_cycle_time_s": analytic_cycle_time_s,
+        "analytic_breakdown_s": analytic_breakdown,
+        "scrapped": [{"part": p.id, "reason": p.scrap_reason} for p in ledger.parts
+                     if p.state == "scrapped"],
+        "events": events,
+    }
+    if extra:
+        report.update(extra)
+    return report
+
+
+def _fmt(x: float | None, unit: str = "", digits: int = 2) -> str:
+    return "-" if x is None else f"{x:.{digits}f}{unit}"
+
+
+def format_report(r: dict[str, Any]) -> str:
+    """The report as text tables for a terminal."""
+    buf = io.StringIO()
+    con = Console(file=buf, width=100, force_terminal=False, color_system=None)
+    con.print(f"workcell report: {r['scenario']}")
+    con.print(f"parts released {r['parts_released']}, completed {r['parts_completed']}, "
+              f"in process {r['parts_in_process']}, waiting {r['parts_waiting']}, "
+              f"scrapped {r['parts_scrapped']}")
+    ct = r["cycle_time_s"]
+    t = Table(title="cycle time (s)", show_edge=False)
+    for col in ("mean", "p50", "p95", "min", "max", "analytic"):
+        t.add_column(col, justify="right")
+    t.add_row(*[_fmt(ct[k]) for k in ("mean", "p50", "p95", "min", "max")],
+              _fmt(r["analytic_cycle_time_s"]))
+    con.print(t)
+    con.print(f"first part {_fmt(r['first_part_s'], ' s')}; throughput "
+              f"{_fmt(r['throughput_per_hour'], ' parts/h', 1)} (steady), "
+              f"{_fmt(r['throughput_run_per_hour'], ' parts/h', 1)} over the run")
+    u = Table(title="utilization (fraction of the run)", show_edge=False)
+    for col in ("device", "busy", "idle", "blocked", "starved"):
+        u.add_column(col, justify="right" if col != "device" else "left")
+    for name, row in r["utilization"].items():
+        u.add_row(name, *[_fmt(row.get(k), digits=3) for k in ("busy", "idle", "blocked", "starved")])
+    con.print(u)
+    w = Table(title="waits at interlocks (s)", show_edge=False)
+    w.add_column("interlock")
+    w.add_column("total", justify="right")
+    for name, s in sorted(r["interlock_waits_s"].items(), key=lambda kv: -kv[1]):
+        w.add_row(name, _fmt(s))
+    con.print(w)
+    br = r.get("analytic_breakdown_s", {})
+    if br:
+        con.print("analytic (element-time) estimate: " + ", ".join(f"{k} {v:.2f}" for k, v in br.items()))
+        gap = (ct["mean"] - r["analytic_cycle_time_s"]) if ct["mean"] is not None else None
+        if gap is not None:
+            con.print(f"simulated minus analytic: {gap:+.2f} s per cycle (handshakes, scan latency, "
+                      "sensor dwell, gripper and door travel, waits)")
+    for key in ("safety", "faults"):
+        if key in r and r[key]:
+            con.print(f"{key}: " + ", ".join(f"{k} {v}" for k, v in r[key].items()
+                                             if not isinstance(v, (list, dict))))
+    con.print(f"simulated {r['sim_time_s']:.1f} s in {r['wall_time_s']:.1f} s wall "
+              f"(real-time factor {_fmt(r['realtime_factor'], digits=1)})")
+    return buf.getvalue().rstrip()

@@ -1,0 +1,131 @@
+"""Load a scenario TOML file into frozen dataclasses, checking every key.
+
+Errors name the file, the key path and what was expected, e.g.
+`scenarios/x.toml: machine.machining_time_s: expected a number >= 0.1, got -3`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import tomllib
+import types
+import typing
+from pathlib import Path
+from typing import Any
+
+from cell.errors import ScenarioError
+from cell.scenario.schema import Scenario
+
+SCENARIOS_DIR = Path(__file__).resolve().parents[2] / "scenarios"
+DEFAULT_SCENARIO = SCENARIOS_DIR / "robot_centred.toml"
+
+
+def resolve_path(name: str | Path | None) -> Path:
+    """A scenario path as given, or a bare name looked up in scenarios/ (with or without .toml)."""
+    if name is None:
+        return DEFAULT_SCENARIO
+    path = Path(name)
+    if path.exists():
+        return path
+    for candidate in (SCENARIOS_DIR / path.name, SCENARIOS_DIR / f"{path.name}.toml"):
+        if candidate.exists():
+            return candidate
+    known = ", ".join(sorted(p.stem for p in SCENARIOS_DIR.glob("*.toml")))
+    raise ScenarioError(f"{name}: no such scenario file (ready ones in scenarios/: {known})")
+
+
+def load(name: str | Path | None = None) -> Scenario:
+    """Read and validate a scenario file; see `resolve_path` for how `name` is found."""
+    path = resolve_path(name)
+    try:
+        data = tomllib.loads(path.read_text())
+    except tomllib.TOMLDecodeError as exc:
+        raise ScenarioError(f"{path}: malformed TOML: {exc}") from None
+    except OSError as exc:
+        raise ScenarioError(f"{path}: cannot read: {exc.strerror}") from None
+    scenario = from_dict(Scenario, data, str(path))
+    return dataclasses.replace(scenario, source=str(path))
+
+
+def from_dict(cls: type, data: Any, file: str, keypath: str = "") -> Any:
+    """Build dataclass `cls` from a TOML table, checking names, types and ranges."""
+    if not isinstance(data, dict):
+        raise ScenarioError(f"{file}: {keypath or 'top level'}: expected a table, got {_show(data)}")
+    fields = {f.name: f for f in dataclasses.fields(cls) if f.name != "source"}
+    hints = typing.get_type_hints(cls)
+    values = {}
+    for key, raw in data.items():
+        where = f"{keypath}.{key}" if keypath else key
+        if key not in fields:
+            close = difflib.get_close_matches(key, fields, n=1)
+            hint = f" (did you mean '{close[0]}'?)" if close else ""
+            raise ScenarioError(
+                f"{file}: {where}: unknown key{hint}; expected one of: {', '.join(sorted(fields))}")
+        values[key] = _convert(hints[key], fields[key].metadata, raw, file, where)
+    return cls(**values)
+
+
+def _convert(tp: Any, meta: typing.Mapping[str, Any], raw: Any, file: str, where: str) -> Any:
+    origin = typing.get_origin(tp)
+    if dataclasses.is_dataclass(tp):
+        return from_dict(tp, raw, file, where)
+    if tp is bool:
+        if not isinstance(raw, bool):
+            raise ScenarioError(f"{file}: {where}: expected true or false, got {_show(raw)}")
+        return raw
+    if tp is int:
+        if isinstance(raw, bool) or not isinstance(raw, int):
+            raise ScenarioError(f"{file}: {where}: expected an integer{_range(meta)}, got {_show(raw)}")
+        return _check_range(raw, meta, file, where, "an integer")
+    if tp is float:
+        if isinstance(raw, bool) or not isinstance(raw, (int, float)):
+            raise ScenarioError(f"{file}: {where}: expected a number{_range(meta)}, got {_show(raw)}")
+        return _check_range(float(raw), meta, file, where, "a number")
+    if tp is str:
+        if not isinstance(raw, str):
+            raise ScenarioError(f"{file}: {where}: expected a string, got {_show(raw)}")
+        choices = meta.get("choices")
+        if choices and raw not in choices:
+            raise ScenarioError(f"{file}: {where}: expected one of {', '.join(choices)}, got '{raw}'")
+        return raw
+    if origin is tuple:
+        (item_tp, _) = typing.get_args(tp)
+        if not isinstance(raw, list):
+            raise ScenarioError(f"{file}: {where}: expected a list, got {_show(raw)}")
+        length = meta.get("length")
+        if length is not None and len(raw) != length:
+            raise ScenarioError(f"{file}: {where}: expected a list of {length} numbers, got {len(raw)}")
+        return tuple(_convert(item_tp, {}, v, file, f"{where}[{i}]") for i, v in enumerate(raw))
+    if origin is dict:
+        _, val_tp = typing.get_args(tp)
+        if not isinstance(raw, dict):
+            raise ScenarioError(f"{file}: {where}: expected a table, got {_show(raw)}")
+        return types.MappingProxyType(
+            {k: _convert(val_tp, {}, v, file, f"{where}.{k}") for k, v in raw.items()})
+    raise ScenarioError(f"{file}: {where}: cannot read a value of type {tp}")  # schema bug
+
+
+def _check_range(value: float, meta: typing.Mapping[str, Any], file: str, where: str, what: str):
+    lo, hi = meta.get("lo"), meta.get("hi")
+    if (lo is not None and value < lo) or (hi is not None and value > hi):
+        raise ScenarioError(f"{file}: {where}: expected {what}{_range(meta)}, got {value}")
+    return value
+
+
+def _range(meta: typing.Mapping[str, Any]) -> str:
+    lo, hi = meta.get("lo"), meta.get("hi")
+    if lo is not None and hi is not None:
+        return f" in [{lo}, {hi}]"
+    if lo is not None:
+        return f" >= {lo}"
+    if hi is not None:
+        return f" <= {hi}"
+    return ""
+
+
+def _show(raw: Any) -> str:
+    kind = {bool: "a boolean", int: "an integer", float: "a number", str: "a string",
+            list: "a list", dict: "a table"}.get(type(raw), type(raw).__name__)
+    text = repr(raw)
+    return f"{kind} {text if len(text) < 40 else text[:37] + '...'}"

@@ -1,0 +1,125 @@
+"""Scenario schema: frozen dataclasses, one per TOML table, with defaults and ranges.
+
+A field's metadata may carry `lo`/`hi` (inclusive range), `choices`, `length` (for vectors) and
+`doc`. The loader (`cell.scenario.loader`) checks every key against these declarations.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+
+def spec(default: Any = None, *, lo: float | None = None, hi: float | None = None,
+         choices: tuple[str, ...] | None = None, length: int | None = None, doc: str = "",
+         factory: Any = None) -> Any:
+    """A dataclass field with the loader's metadata."""
+    meta = {"lo": lo, "hi": hi, "choices": choices, "length": length, "doc": doc}
+    if factory is not None:
+        return field(default_factory=factory, metadata=meta)
+    return field(default=default, metadata=meta)
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """How long and how finely to simulate."""
+    parts: int = spec(20, lo=0, hi=1_000_000, doc="stop after this many finished parts (0: no limit)")
+    duration_s: float = spec(3600.0, lo=0.0, hi=1e6, doc="stop after this much simulated time")
+    seed: int = spec(1, lo=0, hi=2**31 - 1)
+    physics_dt_s: float = spec(0.002, lo=0.0005, hi=0.01, doc="MuJoCo timestep")
+    scan_s: float = spec(0.010, lo=0.001, hi=0.1, doc="PLC scan period")
+    path_rate_hz: float = spec(250.0, lo=60.0, hi=2000.0, doc="robot path-update rate")
+    quiescent_skip: bool = spec(True, doc="advance the clock over quiescent time without stepping")
+
+
+@dataclass(frozen=True)
+class RobotSpec:
+    """The robot: its model, where it stands and how fast its programs move it."""
+    name: str = spec("r1")
+    model: str = spec("arm6", choices=("arm6",))
+    base_xyz: tuple[float, ...] = spec((0.0, 0.0, 0.45), length=3, doc="base frame in the world, m")
+    base_yaw_deg: float = spec(0.0, lo=-360.0, hi=360.0)
+    pedestal: bool = spec(True, doc="stand the robot on a pedestal below its base")
+    joint_speed: float = spec(1.0, lo=0.05, hi=1.0, doc="fraction of each joint's maximum rate")
+    joint_accel: float = spec(1.0, lo=0.05, hi=1.0, doc="fraction of each joint's maximum acceleration")
+    tcp_speed_mps: float = spec(1.0, lo=0.01, hi=2.0, doc="straight-line TCP speed")
+    tcp_accel_mps2: float = spec(4.0, lo=0.1, hi=20.0)
+    approach_height_m: float = spec(0.10, lo=0.02, hi=0.4, doc="via points above a station")
+    motion: str = spec("joint", choices=("joint", "slew"), doc="motion type between via points")
+    job_timeout_s: float = spec(30.0, lo=1.0, hi=600.0)
+
+
+@dataclass(frozen=True)
+class GripperSpec:
+    """The end effector."""
+    kind: str = spec("parallel", choices=("parallel", "vacuum", "double"))
+    close_time_s: float = spec(0.12, lo=0.01, hi=2.0, doc="closing command ramp")
+    grasp_retries: int = spec(2, lo=0, hi=10)
+
+
+@dataclass(frozen=True)
+class ArrivalSpec:
+    """When the infeed releases raw parts onto the conveyor."""
+    kind: str = spec("periodic", choices=("periodic", "random", "list"))
+    period_s: float = spec(8.0, lo=0.5, hi=1e5, doc="periodic: time between releases")
+    mean_s: float = spec(8.0, lo=0.5, hi=1e5, doc="random: mean time between releases (exponential)")
+    min_gap_s: float = spec(1.0, lo=0.0, hi=1e4, doc="random: shortest gap between releases")
+    start_s: float = spec(0.0, lo=0.0, hi=1e6)
+    times_s: tuple[float, ...] = spec((), doc="list: release times")
+    max_queue: int = spec(4, lo=1, hi=200, doc="parts on the belt at most; the infeed waits when full")
+
+
+@dataclass(frozen=True)
+class PartSpec:
+    """The raw part."""
+    shape: str = spec("box", choices=("box", "cylinder"))
+    size_m: tuple[float, ...] = spec((0.05, 0.05, 0.05), doc="box: x y z edges; cylinder: diameter height")
+    mass_kg: float = spec(0.2, lo=0.01, hi=5.0)
+    friction: float = spec(0.8, lo=0.05, hi=2.0)
+
+
+@dataclass(frozen=True)
+class ConveyorSpec:
+    """The infeed conveyor; `pick_xyz` is the part stop on the belt centreline at floor level."""
+    name: str = spec("cv1")
+    pick_xyz: tuple[float, ...] = spec((0.0, -0.62, 0.0), length=3)
+    yaw_deg: float = spec(0.0, lo=-360.0, hi=360.0, doc="direction of belt travel")
+    speed_mps: float = spec(0.25, lo=0.01, hi=1.0)
+
+
+@dataclass(frozen=True)
+class MachineSpec:
+    """A machining centre, placed by its fixture; yaw turns its door toward the robot."""
+    name: str = spec("mc1")
+    xyz: tuple[float, ...] = spec((0.72, 0.0, 0.0), length=3)
+    yaw_deg: float = spec(180.0, lo=-360.0, hi=360.0)
+    machining_time_s: float = spec(6.0, lo=0.1, hi=1e5)
+
+
+@dataclass(frozen=True)
+class PalletSpec:
+    """The output pallet: rows x cols slots at a pitch, centred on `xyz`."""
+    name: str = spec("pal1")
+    xyz: tuple[float, ...] = spec((0.0, 0.62, 0.0), length=3)
+    yaw_deg: float = spec(0.0, lo=-360.0, hi=360.0)
+    rows: int = spec(2, lo=1, hi=10)
+    cols: int = spec(3, lo=1, hi=10)
+    pitch_m: tuple[float, ...] = spec((0.11, 0.11), length=2)
+    swap_time_s: float = spec(10.0, lo=0.0, hi=1e4)
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A whole cell: what is in it, where, and how it is run."""
+    name: str = spec("cell")
+    description: str = spec("")
+    layout: str = spec("robot_centred", choices=("robot_centred",))
+    run: RunSpec = spec(factory=RunSpec)
+    robot: RobotSpec = spec(factory=RobotSpec)
+    gripper: GripperSpec = spec(factory=GripperSpec)
+    part: PartSpec = spec(factory=PartSpec)
+    arrivals: ArrivalSpec = spec(factory=ArrivalSpec)
+    conveyor: ConveyorSpec = spec(factory=ConveyorSpec)
+    machine: MachineSpec = spec(factory=MachineSpec)
+    pallet: PalletSpec = spec(factory=PalletSpec)
+    source: str = spec("", doc="the file it was loaded from (set by the loader)")

@@ -1,0 +1,346 @@
+"""The plant: MjData of the cell, its sensors as the input image, its actuators from the outputs.
+
+Once per PLC scan the plant samples sensors into digital and analogue inputs (`read_inputs`) and
+applies the output image to actuators, the belt and the grasp welds (`apply_outputs`); between
+scans MuJoCo steps. The plant also keeps the cell's accounting of parts (released, where, machined,
+finished, scrapped), which a real cell's MES would keep: it reads positions, the controllers never.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from cell.build.assemble import (FINISHED_RGBA, RAW_RGBA, SCRAP_RGBA, park_position,
+                                 part_half_extents)
+from cell.build.cellmap import CellMap
+from cell.scenario import Scenario
+from cell.sim.parts import FINISHED, IN_PROCESS, SCRAPPED, ArrivalSchedule, Ledger, Part
+
+GRAVITY_MPS2 = 9.81
+PAD_FORCE_MIN_N = 3.0          # grasp sensed: both pads pressed at least this hard
+CUP_FORCE_MIN_N = 1.0          # vacuum ok: the cup face pressed on the part
+FINGER_OPEN_TOL_M = 0.002      # gripper "open" switch: within 2 mm of the open limit
+LIMIT_TOL_M = 0.005            # door and clamp limit switches: within 5 mm of the end of travel
+PRESENCE_FRACTION = 0.5        # touch sensors: part present above half its weight
+SPINDLE_RUNNING_RAD_S = 50.0   # spindle running switch
+EYE_BLOCKED_FRACTION = 0.8     # photo-eye: beam shorter than 80 % of its clear length
+FLOOR_Z_M = 0.30               # a part below this height has fallen to the floor
+INFEED_CLEAR_M = 0.09          # the infeed waits until the last part has moved this far on
+LAMP_RGBA = {0: (0.2, 0.2, 0.2, 1), 1: (0.1, 0.85, 0.1, 1), 2: (1.0, 0.65, 0.0, 1),
+             3: (0.9, 0.1, 0.1, 1)}
+
+
+@dataclass
+class Names:
+    """Device instance names of the cell."""
+    robot: str
+    conveyor: str
+    machine: str
+    pallet: str
+
+
+class Plant:
+    """MuJoCo side of the cell; see the module docstring."""
+
+    def __init__(self, cmap: CellMap, scenario: Scenario, log=None) -> None:
+        self.cmap = cmap
+        self.m = cmap.model
+        self.d = mujoco.MjData(self.m)
+        self.sc = scenario
+        self.n = Names(scenario.robot.name, scenario.conveyor.name, scenario.machine.name,
+                       scenario.pallet.name)
+        self.log = log or (lambda t, level, kind, detail: None)
+        self.half = part_half_extents(scenario)
+        self.ledger = Ledger(len(cmap.part_bodies))
+        self.arrivals = ArrivalSchedule(scenario.arrivals, scenario.run.seed)
+        self._weight_n = scenario.part.mass_kg * GRAVITY_MPS2
+        self._tool_ramp = {name: 0.0 for name in cmap.tools}
+        self._tool_cmd = {name: False for name in cmap.tools}
+        self._held: dict[str, Part | None] = {name: None for name in cmap.tools}
+        self._swap_until: float | None = None
+        self._belt_on = False
+        self._eye_clear = -1.0
+        self._last_release_body: int | None = None
+        self.reset()
+
+    # ------------------------------------------------------------------ set-up
+    def reset(self) -> None:
+        """Robot at home, door open, parts in the store; calibrate the photo-eye."""
+        m, d, c = self.m, self.d, self.cmap
+        mujoco.mj_resetData(m, d)
+        d.qpos[c.robot_qpos] = c.home_q
+        d.ctrl[c.robot_act] = c.home_q
+        for i in range(len(c.part_bodies)):
+            self._park(i)
+        d.ctrl[c.door_act] = c.door_range[1]
+        d.qpos[self.m.jnt_qposadr[self.m.actuator_trnid[c.door_act, 0]]] = c.door_range[1]
+        for tool in c.tools.values():
+            d.ctrl[tool.actuator] = tool.ctrl_open
+        mujoco.mj_forward(m, d)
+        self._eye_clear = float(d.sensordata[c.eye_adr])
+        self._cache_views()
+
+    def _cache_views(self) -> None:
+        d, c = self.d, self.cmap
+        self.q = d.qpos[c.robot_qpos]          # fancy index: copy; refreshed by robot_q()
+        self.sensordata = d.sensordata
+        self.ctrl = d.ctrl
+
+    def _park(self, i: int) -> None:
+        adr, dof = self.cmap.part_qpos[i], self.cmap.part_dof[i]
+        self.d.qpos[adr:adr + 3] = park_position(i, self.half[2])
+        self.d.qpos[adr + 3:adr + 7] = (1, 0, 0, 0)
+        self.d.qvel[dof:dof + 6] = -0.0   # writing qvel wakes a sleeping tree (MUJOCO-NOTES)
+        self.m.geom_rgba[self.cmap.part_geoms[i]] = RAW_RGBA
+
+    def declare(self, img) -> None:
+        """Declare the plant's inputs and outputs in the signal image."""
+        r, cv, mc, pal = self.n.robot, self.n.conveyor, self.n.machine, self.n.pallet
+        di = [(f"{cv}.part_present", "photo-eye at the pick position"),
+              (f"{mc}.door_open", "door open limit switch"),
+              (f"{mc}.door_closed", "door closed limit switch"),
+              (f"{mc}.clamp_closed", "fixture clamp closed switch"),
+              (f"{mc}.clamp_open", "fixture clamp open switch"),
+              (f"{mc}.part_present", "part-present switch in the fixture"),
+              (f"{mc}.spindle_running", "spindle speed switch"),
+              (f"{pal}.present", "a pallet is in place")]
+        di += [(f"{pal}.slot{k}", f"part present in pallet slot {k}")
+               for k in range(len(self.cmap.slot_adr))]
+        for tool in self.cmap.tools:
+            di += [(f"{r}.{tool}.grasp_ok", "grasp sensed"), (f"{r}.{tool}.open", "gripper open")]
+        for name, doc in di:
+            img.declare(name, "DI", False, doc)
+        do = [(f"{cv}.run", False, "conveyor run"), (f"{mc}.door_cmd", True, "door open (1) / close (0)"),
+              (f"{mc}.clamp_cmd", False, "clamp (1) / unclamp (0)"),
+              (f"{mc}.spindle_cmd", False, "spindle run"), (f"{pal}.swap", False, "swap the full pallet")]
+        do += [(f"{r}.{tool}.close", False, "gripper close / vacuum on") for tool in self.cmap.tools]
+        for name, initial, doc in do:
+            img.declare(name, "DO", initial, doc)
+        img.declare(f"{mc}.lamp", "DO", 0, "status lamp: 0 off, 1 green, 2 amber, 3 red")
+
+    # ------------------------------------------------------------------ scan
+    def robot_q(self) -> np.ndarray:
+        """Measured joint positions of the robot."""
+        return self.d.qpos[self.cmap.robot_qpos]
+
+    def set_robot_setpoint(self, q_sp: np.ndarray) -> None:
+        """Servo setpoints of the robot's position actuators."""
+        self.d.ctrl[self.cmap.robot_act] = q_sp
+
+    def read_inputs(self, img) -> None:
+        """Sample every sensor into the input image."""
+        s, c = self.d.sensordata, self.cmap
+        r, cv, mc, pal = self.n.robot, self.n.conveyor, self.n.machine, self.n.pallet
+        eye = s[c.eye_adr]
+        if self._eye_clear > 0:
+            img[f"{cv}.part_present"] = bool(0.0 <= eye < EYE_BLOCKED_FRACTION * self._eye_clear)
+        else:
+            img[f"{cv}.part_present"] = bool(eye >= 0.0)
+        door = s[c.door_pos_adr]
+        img[f"{mc}.door_open"] = bool(door >= c.door_range[1] - LIMIT_TOL_M)
+        img[f"{mc}.door_closed"] = bool(door <= c.door_range[0] + LIMIT_TOL_M)
+        clamp = s[c.clamp_pos_adr]
+        img[f"{mc}.clamp_open"] = bool(clamp <= c.clamp_range[0] + LIMIT_TOL_M)
+        img[f"{mc}.clamp_closed"] = bool(self._clamp_closed(clamp))
+        img[f"{mc}.part_present"] = bool(s[c.fixture_touch_adr] > PRESENCE_FRACTION * self._weight_n)
+        img[f"{mc}.spindle_running"] = bool(abs(s[c.spindle_vel_adr]) > SPINDLE_RUNNING_RAD_S)
+        img[f"{pal}.present"] = self._swap_until is None
+        for k, adr in enumerate(c.slot_adr):
+            img[f"{pal}.slot{k}"] = bool(s[adr] > PRESENCE_FRACTION * self._weight_n)
+        for name, tool in c.tools.items():
+            img[f"{r}.{name}.grasp_ok"] = self._held[name] is not None
+            if tool.vacuum:
+                img[f"{r}.{name}.open"] = self.d.ctrl[tool.actuator] <= tool.ctrl_open + 1e-9
+            else:
+                img[f"{r}.{name}.open"] = bool(s[tool.position_adr] >= tool.ctrl_open - FINGER_OPEN_TOL_M)
+
+    def _clamp_closed(self, clamp: float) -> bool:
+        """The clamp switch: the jaw has travelled to the part (or its closed end) and stopped."""
+        c = self.cmap
+        jaw_vel = abs(self.d.qvel[self.m.jnt_dofadr[self.m.actuator_trnid[c.clamp_act, 0]]])
+        commanded = self.d.ctrl[c.clamp_act] > c.clamp_range[0] + LIMIT_TOL_M
+        return commanded and clamp > c.clamp_range[0] + LIMIT_TOL_M and jaw_vel < 1e-3
+
+    def apply_outputs(self, t: float, img, scan_s: float) -> None:
+        """Apply the output image to the actuators, belt, lamp, grasp welds and pallet."""
+        c, d = self.cmap, self.d
+        r, cv, mc, pal = self.n.robot, self.n.conveyor, self.n.machine, self.n.pallet
+        self._set_belt(bool(img[f"{cv}.run"]))
+        d.ctrl[c.door_act] = c.door_range[1] if img[f"{mc}.door_cmd"] else c.door_range[0]
+        d.ctrl[c.clamp_act] = c.clamp_range[1] if img[f"{mc}.clamp_cmd"] else c.clamp_range[0]
+        spindle_hi = self.m.actuator_ctrlrange[c.spindle_act, 1]
+        d.ctrl[c.spindle_act] = spindle_hi if img[f"{mc}.spindle_cmd"] else 0.0
+        self.m.geom_rgba[c.lamp_geom] = LAMP_RGBA.get(int(img[f"{mc}.lamp"]), LAMP_RGBA[0])
+        for name, tool in c.tools.items():
+            self._drive_tool(t, name, bool(img[f"{r}.{name}.close"]), scan_s)
+        if img[f"{pal}.swap"] and self._swap_until is None and self._pallet_full():
+            self._swap_until = t + self.sc.pallet.swap_time_s
+            self.log(t, "INFO", "pallet_swap", f"{pal} full: swapping ({self.sc.pallet.swap_time_s:g} s)")
+
+    def _pallet_full(self) -> bool:
+        return len(self._on_pallet()) >= len(self.cmap.slot_adr)
+
+    def _on_pallet(self) -> list[Part]:
+        return [p for p in self.ledger.parts if p.where.startswith("pallet:") and p.state == FINISHED]
+
+    def _set_belt(self, run: bool) -> None:
+        if run == self._belt_on:
+            return
+        self._belt_on = run
+        c = self.cmap
+        speed = self.sc.conveyor.speed_mps if run else 0.0
+        self.m.geom_surfacevel[c.belt_geom] = (speed, 0.0, 0.0)
+        if run:   # a sleeping part is not driven by a restarted belt: wake those on the belt
+            for part in self.ledger.parts:
+                if part.where == "conveyor":
+                    dof = c.part_dof[part.body]
+                    self.d.qvel[dof:dof + 6] += -0.0
+
+    def _drive_tool(self, t: float, name: str, close: bool, scan_s: float) -> None:
+        """Ramp the gripper command; weld a part once the grasp is sensed, release on open."""
+        tool = self.cmap.tools[name]
+        ramp_step = scan_s / max(self.sc.gripper.close_time_s, 1e-6)
+        x = self._tool_ramp[name]
+        x = min(1.0, x + ramp_step) if close else 0.0   # opening is not ramped: a valve
+        self._tool_ramp[name] = x
+        self.d.ctrl[tool.actuator] = tool.ctrl_open + x * (tool.ctrl_closed - tool.ctrl_open)
+        if close and self._held[name] is None:
+            part = self._sensed_part(tool)
+            if part is not None:
+                self._weld(tool, part)
+                self._held[name] = part
+                part.where = f"robot:{name}"
+                part.state = IN_PROCESS
+        elif not close and self._held[name] is not None:
+            part = self._held[name]
+            self.d.eq_active[tool.welds[part.body]] = 0
+            self._held[name] = None
+            part.where = "released"
+
+    def _sensed_part(self, tool) -> Part | None:
+        """The part touching the gripper's pads (all pads for fingers), if pressed hard enough."""
+        s = self.d.sensordata
+        limit = CUP_FORCE_MIN_N if tool.vacuum else PAD_FORCE_MIN_N
+        if any(s[a] < limit for a in tool.sensor_adr):
+            return None
+        touching = set()
+        part_of_geom = {int(g): i for i, g in enumerate(self.cmap.part_geoms)}
+        for k in range(self.d.ncon):
+            con = self.d.contact[k]
+            g1, g2 = int(con.geom1), int(con.geom2)
+            if g1 in tool.pad_geoms and g2 in part_of_geom:
+                touching.add(part_of_geom[g2])
+            elif g2 in tool.pad_geoms and g1 in part_of_geom:
+                touching.add(part_of_geom[g1])
+        for body in sorted(touching):
+            if body in self.ledger.by_body:
+                return self.ledger.by_body[body]
+        return None
+
+    def _weld(self, tool, part: Part) -> None:
+        """Activate the palm-part weld at the current relative pose (MUJOCO-NOTES pitfall)."""
+        m, d = self.m, self.d
+        eq = tool.welds[part.body]
+        palm, body = tool.palm_body, self.cmap.part_bodies[part.body]
+        R_palm = d.xmat[palm].reshape(3, 3)
+        rel_pos = R_palm.T @ (d.xpos[body] - d.xpos[palm])
+        q_inv = np.zeros(4)
+        mujoco.mju_negQuat(q_inv, d.xquat[palm])
+        rel_quat = np.zeros(4)
+        mujoco.mju_mulQuat(rel_quat, q_inv, d.xquat[body])
+        m.eq_data[eq, 0:3] = 0.0
+        m.eq_data[eq, 3:6] = rel_pos
+        m.eq_data[eq, 6:10] = rel_quat
+        m.eq_data[eq, 10] = 1.0
+        d.eq_active[eq] = 1
+
+    # ------------------------------------------------------------------ parts
+    def update_parts(self, t: float, img, scan_s: float) -> None:
+        """Arrivals, machining, where each part is, completions, drops, pallet swap."""
+        self._arrivals(t)
+        self._locate(t, img, scan_s)
+        if self._swap_until is not None and t >= self._swap_until:
+            for part in self._on_pallet():
+                part.where = "out"
+                self._park(part.body)
+                self.ledger.retire(part)
+            self._swap_until = None
+            self.log(t, "INFO", "pallet_swap", f"{self.n.pallet} empty pallet in place")
+
+    def _arrivals(self, t: float) -> None:
+        if self.arrivals.next_s > t:
+            return
+        on_belt = [p for p in self.ledger.parts if p.where == "conveyor"]
+        if len(on_belt) >= self.sc.arrivals.max_queue or not self._infeed_clear():
+            return
+        part = self.ledger.release(t)
+        if part is None:
+            self.log(t, "WARN", "infeed", "part pool exhausted: release delayed")
+            return
+        self.arrivals.pop()
+        c, d = self.cmap, self.d
+        adr, dof = c.part_qpos[part.body], c.part_dof[part.body]
+        infeed = d.site_xpos[c.infeed_site]
+        d.qpos[adr:adr + 3] = infeed + np.array([0.0, 0.0, self.half[2] + 0.001])
+        quat = np.zeros(4)
+        mujoco.mju_mat2Quat(quat, d.site_xmat[c.infeed_site])
+        d.qpos[adr + 3:adr + 7] = quat
+        d.qvel[dof:dof + 6] = -0.0
+        self._last_release_body = part.body
+        self.log(t, "INFO", "part_released", f"part {part.id} released at the infeed")
+
+    def _infeed_clear(self) -> bool:
+        if self._last_release_body is None:
+            return True
+        part = self.ledger.by_body.get(self._last_release_body)
+        if part is None or part.where != "conveyor":
+            return True
+        pos = self.d.xpos[self.cmap.part_bodies[part.body]]
+        return float(np.linalg.norm(pos - self.d.site_xpos[self.cmap.infeed_site])) > INFEED_CLEAR_M
+
+    def _locate(self, t: float, img, scan_s: float) -> None:
+        c, d = self.cmap, self.d
+        fixture = d.site_xpos[c.fixture_site]
+        slots = d.site_xpos[c.slot_sites]
+        for part in list(self.ledger.parts):
+            if part.state in (SCRAPPED,) or part.where in ("out",) or part.where.startswith("robot"):
+                continue
+            pos = d.xpos[c.part_bodies[part.body]]
+            if pos[2] < FLOOR_Z_M:
+                self.scrap(t, part, "dropped: fell to the floor")
+                continue
+            if part.where == "conveyor":
+                continue
+            if np.linalg.norm(pos[:2] - fixture[:2]) < 0.03 and abs(pos[2] - fixture[2] - self.half[2]) < 0.02:
+                part.where = "fixture"
+                part.state = IN_PROCESS
+                if img[f"{self.n.machine}.spindle_running"] and img[f"{self.n.machine}.clamp_closed"]:
+                    part.machining_s += scan_s
+                    if not part.machined and part.machining_s >= self.sc.machine.machining_time_s - 1e-9:
+                        part.machined = True
+                        self.m.geom_rgba[c.part_geoms[part.body]] = FINISHED_RGBA
+                        self.log(t, "INFO", "part_machined", f"part {part.id} machined")
+                continue
+            dist = np.linalg.norm(slots[:, :2] - pos[:2], axis=1)
+            k = int(np.argmin(dist))
+            if dist[k] < 0.03 and part.where == "released":
+                part.where = f"pallet:{k}"
+                if part.machined:
+                    part.state = FINISHED
+                    part.completed_s = t
+                    self.log(t, "INFO", "part_completed", f"part {part.id} on {self.n.pallet} slot {k}")
+                else:
+                    self.scrap(t, part, "placed on the pallet unmachined")
+
+    def scrap(self, t: float, part: Part, reason: str) -> None:
+        """Count a part as scrapped with its reason and take it out of the cell."""
+        part.state = SCRAPPED
+        part.scrap_reason = reason
+        self.m.geom_rgba[self.cmap.part_geoms[part.body]] = SCRAP_RGBA
+        self.log(t, "WARN", "part_scrapped", f"part {part.id}: {reason}")
+        part.where = "out"
+        self._park(part.body)
+        self.ledger.retire(part)
