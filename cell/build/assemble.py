@@ -94,7 +94,7 @@ def build_spec(scenario: Scenario) -> mujoco.MjSpec:
     world = spec.worldbody
     world.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[4, 4, 0.05],
                    rgba=[0.55, 0.57, 0.6, 1])
-    world.add_light(name="sun", pos=[0, 0, 4], dir=[0, 0, -1], directional=True)
+    world.add_light(name="sun", pos=[0, 0, 4], dir=[0, 0, -1], type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL)
 
     _add_robot(spec, scenario)
     _add_device(spec, "conveyor", scenario.conveyor.name, scenario.conveyor.pick_xyz,
@@ -135,23 +135,17 @@ def _add_robot(spec: mujoco.MjSpec, scenario: Scenario) -> None:
 def _add_pallet(spec: mujoco.MjSpec, scenario: Scenario) -> None:
     pal = scenario.pallet
     _add_device(spec, "pallet", pal.name, pal.xyz, pal.yaw_deg)
-    body = spec.body(f"{pal.name}/pallet")
-    board_top = _board_top(spec, pal.name)
+    body = spec.body(f"{pal.name}/board")   # origin at the board's top centre (models/pallet)
+    if body is None:
+        raise ModelError("models/pallet/pallet.xml: no body 'board' to carry the slot sensors")
     half = part_half_extents(scenario)
     for k, (x, y) in enumerate(slot_offsets(scenario)):
         site = body.add_site(name=f"{pal.name}/slot{k}", type=mujoco.mjtGeom.mjGEOM_BOX,
-                             pos=[x, y, board_top + SLOT_SENSOR_THICKNESS_M / 2],
+                             pos=[x, y, 0.0],
                              size=[half[0] * 0.8, half[1] * 0.8, SLOT_SENSOR_THICKNESS_M],
                              rgba=[0.2, 0.8, 0.2, 0.3], group=4)
         spec.add_sensor(name=f"{pal.name}/slot{k}", type=mujoco.mjtSensor.mjSENS_TOUCH,
                         objtype=mujoco.mjtObj.mjOBJ_SITE, objname=site.name)
-
-
-def _board_top(spec: mujoco.MjSpec, name: str) -> float:
-    site = spec.site(f"{name}/board_top")
-    if site is not None:
-        return float(site.pos[2])
-    return 0.80  # CONTRACT: pallet board top at z = 0.80 in the pallet frame
 
 
 def slot_offsets(scenario: Scenario) -> list[tuple[float, float]]:

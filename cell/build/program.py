@@ -43,6 +43,16 @@ def _down(yaw: float) -> np.ndarray:
     return rot_z(yaw) @ rot_x(np.pi)
 
 
+def cell_home(scenario: Scenario, cmap: CellMap) -> np.ndarray:
+    """Home in the cell: the scenario's `robot.home_deg`, else the model's home keyframe turned
+    about J1 by `robot.home_yaw_deg` (away from the stations, so home is clear of every device)."""
+    if scenario.robot.home_deg:
+        return np.radians(np.array(scenario.robot.home_deg, dtype=float))
+    q = cmap.home_q.copy()
+    q[0] = np.radians(scenario.robot.home_yaw_deg)
+    return q
+
+
 def robot_base(cmap: CellMap, data: mujoco.MjData, robot_name: str) -> np.ndarray:
     """world_T_base of the robot from the compiled model (its root body frame)."""
     body = mujoco.mj_name2id(cmap.model, mujoco.mjtObj.mjOBJ_BODY, f"{robot_name}/arm6")
@@ -68,8 +78,8 @@ def build_program(scenario: Scenario, cmap: CellMap) -> Program:
     def yaw_to(p: np.ndarray) -> float:
         return float(np.arctan2(p[1] - base_xy[1], p[0] - base_xy[0]))
 
-    points: dict[str, np.ndarray] = {"home": cmap.home_q.copy()}
-    keys: dict[str, str] = {"home": "robot.model"}
+    points: dict[str, np.ndarray] = {"home": cell_home(scenario, cmap)}
+    keys: dict[str, str] = {"home": "robot.home_deg"}
     lift = scenario.robot.approach_height_m
 
     pick_T = site_pose(data, cmap.pick_site)

@@ -47,6 +47,9 @@ class RobotSpec:
     approach_height_m: float = spec(0.10, lo=0.02, hi=0.4, doc="via points above a station")
     motion: str = spec("joint", choices=("joint", "slew"), doc="motion type between via points")
     job_timeout_s: float = spec(30.0, lo=1.0, hi=600.0)
+    home_yaw_deg: float = spec(-150.0, lo=-170.0, hi=170.0,
+                               doc="J1 of the home pose (the model's home keyframe otherwise)")
+    home_deg: tuple[float, ...] = spec((), doc="a taught home pose, six joint angles in degrees")
 
 
 @dataclass(frozen=True)

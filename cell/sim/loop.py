@@ -94,7 +94,7 @@ class Simulation:
         if d.ncon == 0:
             return
         geoms = d.contact.geom[: d.ncon]
-        hit = self._watch_mask[geoms[:, 0]] & self._watch_mask[geoms[:, 1]]
+        hit = (self._watch_mask[geoms[:, 0]] != 0) & (self._watch_mask[geoms[:, 1]] != 0)
         for g1, g2 in geoms[hit != 0]:
             groups = (self._watch_names[int(self._watch_mask[g1])], self._watch_names[int(self._watch_mask[g2])])
             if groups[0] != groups[1] and "robot" in groups:

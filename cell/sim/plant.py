@@ -45,11 +45,12 @@ class Names:
 class Plant:
     """MuJoCo side of the cell; see the module docstring."""
 
-    def __init__(self, cmap: CellMap, scenario: Scenario, log=None) -> None:
+    def __init__(self, cmap: CellMap, scenario: Scenario, log=None, home_q=None) -> None:
         self.cmap = cmap
         self.m = cmap.model
         self.d = mujoco.MjData(self.m)
         self.sc = scenario
+        self.home_q = np.array(cmap.home_q if home_q is None else home_q, dtype=float)
         self.n = Names(scenario.robot.name, scenario.conveyor.name, scenario.machine.name,
                        scenario.pallet.name)
         self.log = log or (lambda t, level, kind, detail: None)
@@ -71,8 +72,8 @@ class Plant:
         """Robot at home, door open, parts in the store; calibrate the photo-eye."""
         m, d, c = self.m, self.d, self.cmap
         mujoco.mj_resetData(m, d)
-        d.qpos[c.robot_qpos] = c.home_q
-        d.ctrl[c.robot_act] = c.home_q
+        d.qpos[c.robot_qpos] = self.home_q
+        d.ctrl[c.robot_act] = self.home_q
         for i in range(len(c.part_bodies)):
             self._park(i)
         d.ctrl[c.door_act] = c.door_range[1]
@@ -192,7 +193,7 @@ class Plant:
         self._belt_on = run
         c = self.cmap
         speed = self.sc.conveyor.speed_mps if run else 0.0
-        self.m.geom_surfacevel[c.belt_geom] = (speed, 0.0, 0.0)
+        self.m.geom_surfacevel[c.belt_geom, :3] = (speed, 0.0, 0.0)
         if run:   # a sleeping part is not driven by a restarted belt: wake those on the belt
             for part in self.ledger.parts:
                 if part.where == "conveyor":
@@ -289,6 +290,7 @@ class Plant:
         mujoco.mju_mat2Quat(quat, d.site_xmat[c.infeed_site])
         d.qpos[adr + 3:adr + 7] = quat
         d.qvel[dof:dof + 6] = -0.0
+        mujoco.mj_kinematics(self.m, d)   # poses of the released part, for this scan's checks
         self._last_release_body = part.body
         self.log(t, "INFO", "part_released", f"part {part.id} released at the infeed")
 

@@ -1,0 +1,270 @@
+"""The cell controller: sequences robot, machine, conveyor and pallet through named interlocks.
+
+It sees the plant only through the signal image: the robot job interface (`r1.job`, `r1.start`,
+`r1.busy`, `r1.done`, `r1.fault`, `r1.in_zone.<machine>`), the grippers (`r1.gA.close`,
+`r1.gA.grasp_ok`, `r1.gA.open`, and `gB` for the double gripper), the machine's sensors and its
+controller's handshake (`mc1.ready`, `mc1.cycle_running`, `mc1.cycle_complete`; requests
+`mc1.cycle_start`, `mc1.clamp_req`, `mc1.unclamp_req`), the photo-eye `cv1.part_present` and
+the pallet's `pal1.present` / `pal1.slot<k>` / `pal1.swap`. It counts picks, loads, unloads and
+places (INT signals `cell.picks` ...) and tells the conveyor controller of each pick through the
+counter `cv1.parts_taken`. The sequences are in `controllers.sequences`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from cell.errors import ScenarioError
+from cell.signals import SignalImage
+from controllers.job_handshake import JobHandshake
+from controllers.pallet import PalletHandler
+from controllers.sequences import VARIANTS, required_jobs, table_for
+from controllers.statemachine import Action, Condition, StateMachine
+
+
+@dataclass(frozen=True)
+class CellConfig:
+    """Device names, gripper variant and pallet size of one robot-centred cell."""
+
+    robot: str = "r1"
+    machine: str = "mc1"
+    conveyor: str = "cv1"
+    pallet: str = "pal1"
+    variant: str = "single"
+    n_slots: int = 6
+    name: str = "cell"
+
+    def __post_init__(self) -> None:
+        if self.variant not in VARIANTS:
+            raise ScenarioError(f"cell variant {self.variant!r} is not one of {VARIANTS}")
+        if not isinstance(self.n_slots, int) or self.n_slots < 1:
+            raise ScenarioError(f"cell n_slots must be an int >= 1, got {self.n_slots!r}")
+
+    @property
+    def grippers(self) -> tuple[str, ...]:
+        """Gripper names on the robot: gA, and gB for the double gripper."""
+        return ("gA", "gB") if self.variant == "double" else ("gA",)
+
+    @property
+    def unload_gripper(self) -> str:
+        """The gripper that takes the finished part out of the machine."""
+        return "gB" if self.variant == "double" else "gA"
+
+    def required_jobs(self) -> tuple[str, ...]:
+        """Robot jobs this cell controller starts."""
+        return required_jobs(self.variant, self.n_slots)
+
+
+# Utilization category of the robot while the sequence waits at an interlock (see
+# controllers.statemachine): at the conveyor it is starved, at the pallet blocked, at the machine
+# idle (lecture notes: "machine cycle (robot idle)"); robot and gripper motion count as busy.
+_STARVED = "starved"
+_BLOCKED = "blocked"
+_IDLE = "idle"
+_BUSY = "busy"
+
+
+class CellController:
+    """Runs the single- or double-gripper sequence of `CellConfig` once per PLC scan."""
+
+    def __init__(self, config: CellConfig) -> None:
+        self.config = c = config
+        r, m, cv, pal = c.robot, c.machine, c.conveyor, c.pallet
+        self.jobs = JobHandshake(r)
+        self.pallet = PalletHandler(pal, c.n_slots, self.jobs, f"{c.name}.pallet_state")
+        self.picks = self.loads = self.unloads = self.places = 0
+        self._slot_in_use = 0
+        self._waiting_written = ""
+        self._slot_written = 0
+        self._sig = {
+            "part_present": f"{cv}.part_present", "parts_taken": f"{cv}.parts_taken",
+            "door_open": f"{m}.door_open", "mc_part": f"{m}.part_present",
+            "clamp_closed": f"{m}.clamp_closed", "clamp_open": f"{m}.clamp_open",
+            "ready": f"{m}.ready", "cycle_running": f"{m}.cycle_running",
+            "cycle_complete": f"{m}.cycle_complete", "cycle_start": f"{m}.cycle_start",
+            "clamp_req": f"{m}.clamp_req", "unclamp_req": f"{m}.unclamp_req",
+            "in_zone": f"{r}.in_zone.{m}",
+        }
+        self.state_signal = f"{c.name}.state"
+        self.waiting_signal = f"{c.name}.waiting_for"
+        self.count_signals = {k: f"{c.name}.{k}" for k in ("picks", "loads", "unloads", "places")}
+        self.next_slot_signal = f"{c.name}.next_slot"
+        self.sm = StateMachine(table_for(c.variant), self._conditions(), self._actions(),
+                               self.state_signal)
+
+    # --- signals -----------------------------------------------------------------------------
+    def declare(self, image: SignalImage) -> None:
+        """Declare the INT signals this controller owns."""
+        image.declare(self.state_signal, "INT", self.sm.table.initial, "cell sequence state")
+        image.declare(self.waiting_signal, "INT", "", "interlock the sequence waits at")
+        for k, name in self.count_signals.items():
+            image.declare(name, "INT", 0, f"parts counted by the cell controller: {k}")
+        image.declare(self.next_slot_signal, "INT", 0, "pallet slot to place on next")
+        image.declare(f"{self.config.name}.pallet_state", "INT", "in_use", "pallet handling")
+        image.declare(self._sig["parts_taken"], "INT", 0, "picks from the conveyor (counter)")
+
+    def signals(self) -> tuple[str, ...]:
+        """Every signal this controller reads or writes (checked against the image at build)."""
+        c = self.config
+        grip = tuple(f"{c.robot}.{g}.{s}" for g in c.grippers for s in ("close", "grasp_ok", "open"))
+        return (*self.jobs.signals(), *grip, *self._sig.values(), *self.pallet.signals(),
+                self.state_signal, self.waiting_signal, *self.count_signals.values(),
+                self.next_slot_signal)
+
+    # --- scan --------------------------------------------------------------------------------
+    def scan(self, t: float, image: SignalImage) -> None:
+        """One PLC scan: robot handshake, pallet handling, then one step of the sequence."""
+        self.jobs.update(image)
+        self.pallet.scan(image)
+        sm = self.sm
+        sm.scan(image)
+        waiting = sm.waiting_for or ""
+        if waiting != self._waiting_written:
+            self._waiting_written = waiting
+            image[self.waiting_signal] = waiting
+        if self.pallet.next_slot != self._slot_written:
+            self._slot_written = self.pallet.next_slot
+            image[self.next_slot_signal] = self._slot_written
+
+    @property
+    def state(self) -> str:
+        """Current state of the sequence."""
+        return self.sm.state
+
+    def describe(self) -> str:
+        """The sequence table and the pallet table as text."""
+        return self.sm.describe() + "\n\n" + self.pallet.sm.describe()
+
+    def interlock_waits_s(self) -> dict[str, float]:
+        """Seconds the sequence waited at each named interlock."""
+        return self.sm.interlock_waits_s()
+
+    def time_by_category(self) -> dict[str, float]:
+        """Seconds the robot was busy, idle, blocked and starved (from the sequence)."""
+        return self.sm.time_by_category()
+
+    # --- conditions --------------------------------------------------------------------------
+    def _conditions(self) -> dict[str, Condition]:
+        c, s = self.config, self._sig
+        jobs = self.jobs
+
+        def sig(name: str) -> Callable[[SignalImage], bool]:
+            return lambda img: img[name] is True
+
+        def not_sig(name: str) -> Callable[[SignalImage], bool]:
+            return lambda img: img[name] is False
+
+        def both(a: str, b: str) -> Callable[[SignalImage], bool]:
+            return lambda img: img[a] is True and img[b] is True
+
+        conds = [
+            Condition("robot_ready", jobs.ready, "robot not busy and without fault", _BUSY),
+            Condition("robot_done", jobs.done, "the robot job started last has finished", _BUSY),
+            Condition("raw_part_present", sig(s["part_present"]),
+                      f"{s['part_present']}: raw part at the pick position", _STARVED),
+            Condition("machine_ready", both(s["door_open"], s["ready"]),
+                      f"{s['door_open']} and {s['ready']}: door open, machine idle (cycle "
+                      "complete or empty)", _IDLE),
+            Condition("cycle_complete", both(s["cycle_complete"], s["mc_part"]),
+                      f"{s['cycle_complete']} and {s['mc_part']}: finished part in the fixture",
+                      _IDLE),
+            Condition("fixture_empty", not_sig(s["mc_part"]),
+                      f"not {s['mc_part']}: the fixture is empty", _IDLE),
+            Condition("part_in_fixture", sig(s["mc_part"]),
+                      f"{s['mc_part']}: part seated in the fixture", _IDLE),
+            Condition("part_clamped", both(s["mc_part"], s["clamp_closed"]),
+                      f"{s['mc_part']} and {s['clamp_closed']}", _IDLE),
+            Condition("part_unclamped", sig(s["clamp_open"]), f"{s['clamp_open']}", _IDLE),
+            Condition("cycle_acknowledged", sig(s["cycle_running"]),
+                      f"{s['cycle_running']}: the machine took the cycle start", _IDLE),
+            Condition("robot_clear", not_sig(s["in_zone"]),
+                      f"not {s['in_zone']}: robot clear of the machine", _BUSY),
+            Condition("pallet_present", sig(self.pallet.present_sig),
+                      f"{self.pallet.present_sig}: a pallet is in place", _BLOCKED),
+            Condition("slot_free", self.pallet.slot_free,
+                      f"{c.pallet}.slot<k> off for the next slot k", _BLOCKED),
+        ]
+        for g in c.grippers:
+            conds.append(Condition(f"grasp_sensed.{g}", sig(f"{c.robot}.{g}.grasp_ok"),
+                                   f"{c.robot}.{g}.grasp_ok: part held by gripper {g}", _BUSY))
+            conds.append(Condition(f"gripper_open.{g}", sig(f"{c.robot}.{g}.open"),
+                                   f"{c.robot}.{g}.open: gripper {g} at its open limit", _BUSY))
+        return {x.name: x for x in conds}
+
+    # --- actions -----------------------------------------------------------------------------
+    def _actions(self) -> dict[str, Action]:
+        c, s = self.config, self._sig
+
+        def job(name: str) -> Callable[[SignalImage], None]:
+            return lambda img: self.jobs.start(img, name)
+
+        def write(name: str, value: bool) -> Callable[[SignalImage], None]:
+            def do(img: SignalImage) -> None:
+                img[name] = value
+            return do
+
+        pick_guards = ("robot_ready", "raw_part_present", "gripper_open.gA")
+        acts = [
+            Action("job.home", job("home"), ("robot_ready",)),
+            Action("job.pick", job("pick"), pick_guards, "to the raw part"),
+            Action("job.pick_retract", job("pick_retract"), ("robot_ready",)),
+            Action("job.wait_machine", job("wait_machine"), ("robot_ready",),
+                   "to the approach point in front of the door"),
+            Action("job.load", job("load"), ("robot_ready", "machine_ready", "fixture_empty"),
+                   "into the machine to the fixture"),
+            Action("job.load_retract", job("load_retract"), ("robot_ready",)),
+            Action("job.unload", job("unload"), ("robot_ready", "machine_ready", "cycle_complete"),
+                   "into the machine to the finished part"),
+            Action("job.unload_retract", job("unload_retract"), ("robot_ready",)),
+            Action("job.place", self._job_place, ("robot_ready", "pallet_present", "slot_free"),
+                   "to the next pallet slot"),
+            Action("job.place_retract", self._job_place_retract, ("robot_ready",)),
+            Action("cycle_start", write(s["cycle_start"], True), ("part_clamped", "robot_clear"),
+                   f"{s['cycle_start']} on"),
+            Action("cycle_start_off", write(s["cycle_start"], False), (),
+                   f"{s['cycle_start']} off"),
+            Action("clamp_req", write(s["clamp_req"], True), ("part_in_fixture",),
+                   f"{s['clamp_req']} on"),
+            Action("clamp_req_off", write(s["clamp_req"], False), (), f"{s['clamp_req']} off"),
+            Action("unclamp_req", write(s["unclamp_req"], True),
+                   (f"grasp_sensed.{c.unload_gripper}",), f"{s['unclamp_req']} on"),
+            Action("unclamp_req_off", write(s["unclamp_req"], False), (),
+                   f"{s['unclamp_req']} off"),
+            Action("count.pick", self._count_pick, ()),
+            Action("count.load", self._count("loads"), ()),
+            Action("count.unload", self._count("unloads"), ()),
+            Action("count.place", self._count_place, ()),
+        ]
+        for g in c.grippers:
+            acts.append(Action(f"close.{g}", write(f"{c.robot}.{g}.close", True),
+                               ("robot_done",), f"{c.robot}.{g}.close on"))
+            acts.append(Action(f"open.{g}", write(f"{c.robot}.{g}.close", False),
+                               ("robot_done",), f"{c.robot}.{g}.close off"))
+        return {a.name: a for a in acts}
+
+    def _job_place(self, image: SignalImage) -> None:
+        self._slot_in_use = self.pallet.next_slot
+        self.jobs.start(image, f"place.{self._slot_in_use}")
+
+    def _job_place_retract(self, image: SignalImage) -> None:
+        self.jobs.start(image, f"place_retract.{self._slot_in_use}")
+
+    def _count(self, what: str) -> Callable[[SignalImage], None]:
+        sig = self.count_signals[what]
+
+        def do(img: SignalImage) -> None:
+            n = getattr(self, what) + 1
+            setattr(self, what, n)
+            img[sig] = n
+        return do
+
+    def _count_pick(self, image: SignalImage) -> None:
+        self.picks += 1
+        image[self.count_signals["picks"]] = self.picks
+        image[self._sig["parts_taken"]] = self.picks
+
+    def _count_place(self, image: SignalImage) -> None:
+        self.pallet.placed()
+        self.places += 1
+        image[self.count_signals["places"]] = self.places

@@ -1,0 +1,322 @@
+"""The robot job executor: runs named jobs of taught points and reports busy / done / fault.
+
+Interface to the cell (signals prefixed by the robot's name, here r1):
+  reads  r1.job (str), r1.start (rising edge starts the selected job), r1.speed_override
+         (0..1), r1.reduced_speed (TCP speed <= 0.25 m/s, ISO 10218-1), r1.stop (controlled stop,
+         IEC 60204-1 category 2: decelerate along the path and hold, power kept);
+  writes r1.busy, r1.done (from job end until the next start), r1.fault, r1.fault_reason,
+         r1.at_home, r1.in_zone.<zone> (flange or any TCP inside the zone's box, from FK of the
+         measured joints).
+`scan(t, image)` runs every PLC scan, `servo(t, q_measured) -> q_setpoint` every path-update
+period. A job is planned whole at its start from the current setpoint (IK failure or singularity:
+fault before any motion); during the job the path time advances at the override rate, slewed at
+a bounded ramp (cell.trajectory.timescale). A move not in position within `timeout_s` of moving
+time faults with "timeout". A start clears a fault. The controller never touches MuJoCo.
+Taught points are joint vectors (rad) or poses world_T_tcp of the job's tool; `tools` maps a tool
+name to flange_T_tcp (frame n of the DH table to the tool centre point).
+"""
+
+from __future__ import annotations
+
+from typing import Any, Protocol
+
+import numpy as np
+
+from cell.errors import ScenarioError
+from cell.kinematics.dh import DHRobot
+from cell.trajectory import DEFAULT_RAMP_PER_S, PathTimeScaler, validate_rate
+from controllers.robot_jobs import Job, check_point, check_program
+from controllers.robot_planner import MotionPlanner, PlannedMove, PlanningError
+
+# ISO 10218-1:2011, 5.6: reduced speed control, TCP speed at most 250 mm/s.
+REDUCED_SPEED_MPS = 0.25
+# Fraction of the reduced-speed limit that is commanded: room for servo tracking overshoot and
+# for peaks between the path points at which the trajectory's TCP speed is sampled.
+REDUCED_SPEED_MARGIN = 0.9
+# A joint is in position (move complete) and at home within this of its setpoint, rad
+# (0.06 deg: under 1 mm at the 0.95 m reach of arm6).
+IN_POSITION_TOL_RAD = 0.001
+
+
+class SignalAccess(Protocol):
+    """What the controller needs of a signal image (cell.signals.SignalImage, or a dict)."""
+
+    def __getitem__(self, name: str) -> Any: ...
+
+    def __setitem__(self, name: str, value: Any) -> None: ...
+
+
+class RobotController:
+    """Runs named jobs of one robot from the signal image; see the module docstring."""
+
+    def __init__(self, name: str, robot: DHRobot, vmax: object, amax: object,
+                 points: dict[str, object], jobs: dict[str, Job],
+                 tools: dict[str, object] | None = None, tcp_speed_mps: float = 1.0,
+                 tcp_accel_mps2: float = 4.0, path_rate_hz: float = 250.0, home: str = "home",
+                 zones: dict[str, tuple[object, object]] | None = None, timeout_s: float = 30.0,
+                 in_position_tol_rad: float = IN_POSITION_TOL_RAD,
+                 override_ramp_per_s: float = DEFAULT_RAMP_PER_S,
+                 q_initial: object | None = None) -> None:
+        self.name = name
+        self.robot = robot
+        n = robot.n
+        self.points = {k: check_point(k, v, n) for k, v in points.items()}
+        self.jobs = dict(jobs)
+        # flange_T_tcp per tool; without tools the robot's own tool frame is tool "gA".
+        self.tools = {k: np.asarray(v, dtype=float) for k, v in (tools or {"gA": robot.tool}).items()}
+        check_program(self.points, self.jobs, self.tools, home)
+        self.home = home
+        self.zones = {k: (np.asarray(lo, dtype=float), np.asarray(hi, dtype=float))
+                      for k, (lo, hi) in (zones or {}).items()}
+        for zone, (lo, hi) in self.zones.items():
+            if lo.shape != (3,) or hi.shape != (3,) or np.any(lo > hi):
+                raise ScenarioError(f"zone {zone!r}: expected (lo_xyz, hi_xyz) with lo <= hi")
+        if not timeout_s > 0.0:
+            raise ScenarioError(f"{name}: timeout_s must be > 0, got {timeout_s!r}")
+        self.timeout_s = float(timeout_s)
+        self.tol = float(in_position_tol_rad)
+        self.path_rate_hz = validate_rate(path_rate_hz)
+        self.planner = MotionPlanner(robot, np.broadcast_to(np.asarray(vmax, float), (n,)),
+                                     np.broadcast_to(np.asarray(amax, float), (n,)), self.points,
+                                     self.tools, tcp_speed_mps, tcp_accel_mps2, self.path_rate_hz)
+        first_tool = next(iter(self.tools))
+        self.q_home = self.planner.joint_target(home, first_tool, np.zeros(n))
+        self.q_setpoint = (self.q_home.copy() if q_initial is None
+                           else np.asarray(q_initial, dtype=float).copy())
+        self.qd_setpoint = np.zeros(n)
+        self.q_measured = self.q_setpoint.copy()
+        self.scaler = PathTimeScaler(override_ramp_per_s)
+        # Inputs latched at each scan.
+        self.job_selected = ""
+        self.start_prev = False
+        self._log_mark = 0  # index into a SignalImage's change log already looked at
+        self.speed_override = 1.0
+        self.reduced_speed = False
+        self.stop = False
+        # Job state and outputs.
+        self.job: Job | None = None
+        self.plans: list[PlannedMove] = []
+        self.move_index = 0
+        self.move_elapsed_s = 0.0
+        self.busy = False
+        self.done = False
+        self.fault = False
+        self.fault_reason = ""
+        self.t_last: float | None = None
+        self.jobs_completed = 0
+
+    # --------------------------------------------------------------------------- signals
+    def signal_declarations(self) -> list[tuple[str, str, object, str]]:
+        """(name, kind, initial, doc) of every signal the controller reads or writes."""
+        p = self.name
+        decl: list[tuple[str, str, object, str]] = [
+            (f"{p}.job", "DO", "", "robot job selected by the cell controller"),
+            (f"{p}.start", "DO", False, "rising edge starts the selected job"),
+            (f"{p}.speed_override", "AO", 1.0, "path speed fraction 0..1 (safety controller)"),
+            (f"{p}.reduced_speed", "DO", False, "limit the TCP speed to 0.25 m/s (ISO 10218-1)"),
+            (f"{p}.stop", "DO", False, "controlled stop, category 2: decelerate and hold"),
+            (f"{p}.busy", "DI", False, "a job is running"),
+            (f"{p}.done", "DI", False, "the last job finished (until the next start)"),
+            (f"{p}.fault", "DI", False, "the robot stopped on a fault"),
+            (f"{p}.fault_reason", "INT", "", "why the robot faulted"),
+            (f"{p}.at_home", "DI", False, "measured joints at the home point"),
+        ]
+        decl += [(f"{p}.in_zone.{z}", "DI", False, f"robot inside zone {z}") for z in self.zones]
+        return decl
+
+    def signals(self) -> tuple[str, ...]:
+        """Names of every signal the controller reads or writes (checked against the image)."""
+        return tuple(name for name, *_ in self.signal_declarations())
+
+    def declare(self, image: object) -> None:
+        """Declare the controller's signals in a SignalImage."""
+        for name, kind, initial, doc in self.signal_declarations():
+            image.declare(name, kind, initial, doc)  # type: ignore[attr-defined]
+
+    def scan(self, t: float, image: SignalAccess) -> None:
+        """One PLC scan: read the robot's inputs, act on a start edge, write its outputs."""
+        p = self.name
+        self.job_selected = str(image[f"{p}.job"])
+        self.speed_override = min(1.0, max(0.0, float(image[f"{p}.speed_override"])))
+        self.reduced_speed = bool(image[f"{p}.reduced_speed"])
+        self.stop = bool(image[f"{p}.stop"])
+        start = bool(image[f"{p}.start"])
+        if self._fell_since_last_scan(image):
+            self.start_prev = False  # dropped and raised again between two scans: a new edge
+        edge = start and not self.start_prev
+        self.start_prev = start
+        if edge and not self.busy and not self.plans:  # not while braking after a fault
+            # The acknowledgement, visible in the change log even if the job ends at once.
+            image[f"{p}.busy"] = True
+            image[f"{p}.done"] = False
+            self.start_job(self.job_selected)
+        self._write_outputs(image)
+
+    def _fell_since_last_scan(self, image: SignalAccess) -> bool:
+        """Whether the change log of a SignalImage shows `start` written False since the last scan."""
+        changes = getattr(image, "changes", None)
+        if changes is None:
+            return False
+        start_sig = f"{self.name}.start"
+        fell = any(rec[1] == start_sig and not rec[2] for rec in changes[self._log_mark:])
+        self._log_mark = len(changes)
+        return fell
+
+    def _write_outputs(self, image: SignalAccess) -> None:
+        p = self.name
+        image[f"{p}.busy"] = self.busy
+        image[f"{p}.done"] = self.done
+        image[f"{p}.fault"] = self.fault
+        image[f"{p}.fault_reason"] = self.fault_reason
+        image[f"{p}.at_home"] = self.at_home()
+        for zone, inside in self.in_zones().items():
+            image[f"{p}.in_zone.{zone}"] = inside
+
+    # --------------------------------------------------------------------------- jobs
+    def start_job(self, job_name: str) -> None:
+        """Plan and start a job from the current setpoint, or fault with the reason."""
+        self.done = False
+        self.fault = False
+        self.fault_reason = ""
+        job = self.jobs.get(job_name)
+        if job is None:
+            known = ", ".join(sorted(self.jobs)) or "none"
+            self._set_fault(f"unknown job {job_name!r}; jobs: {known}")
+            return
+        try:
+            self.plans = self.planner.plan_job(job, self.q_setpoint)
+        except PlanningError as exc:
+            self._set_fault(str(exc))
+            return
+        self.job = job
+        self.move_index = 0
+        self.busy = True
+        self._begin_move()
+
+    def _begin_move(self) -> None:
+        self.move_elapsed_s = 0.0
+        if self.move_index >= len(self.plans):
+            self._finish_job()
+            return
+        # Every move starts at rest (q'(0) = 0), so the rate may start at its target at once.
+        self.scaler.reset(0.0, self._target_rate())
+
+    def _finish_job(self) -> None:
+        self.busy = False
+        self.done = True
+        self.job = None
+        self.plans = []
+        self.qd_setpoint = np.zeros(self.robot.n)
+        self.jobs_completed += 1
+
+    def _set_fault(self, reason: str) -> None:
+        self.fault = True
+        self.fault_reason = reason
+        self.busy = False
+        self.done = False
+
+    def _target_rate(self) -> float:
+        """Path rate the scaler heads for: 0 on stop or fault, else the override and speed caps."""
+        if self.stop or self.fault:
+            return 0.0
+        rate = self.speed_override
+        if self.reduced_speed and self.move_index < len(self.plans):
+            peak = self.plans[self.move_index].peak_tcp_speed_mps
+            if peak > 0.0:
+                rate = min(rate, REDUCED_SPEED_MPS * REDUCED_SPEED_MARGIN / peak)
+        return rate
+
+    # --------------------------------------------------------------------------- servo
+    def servo(self, t: float, q_measured: object) -> np.ndarray:
+        """One path-update period: advance the active move, return the joint setpoint (rad)."""
+        self.q_measured = np.asarray(q_measured, dtype=float)
+        dt = 0.0 if self.t_last is None else float(t) - self.t_last
+        self.t_last = float(t)
+        if self.plans and self.move_index < len(self.plans):
+            traj = self.plans[self.move_index].trajectory
+            target = self._target_rate()
+            self.scaler.step(dt, target, traj.duration)
+            q, qd, _ = self.scaler.state(traj)
+            self.q_setpoint, self.qd_setpoint = q, qd
+            if target > 0.0 or self.scaler.rate > 0.0:
+                self.move_elapsed_s += dt  # a held stop is not moving time
+            if self.fault:
+                if self.scaler.rate == 0.0:
+                    self.plans = []  # decelerated to a hold; the next start plans afresh
+            elif self.scaler.s >= traj.duration and self._in_position(traj.q_end):
+                self.move_index += 1
+                self._begin_move()
+            elif self.move_elapsed_s > self.timeout_s:
+                move = self.plans[self.move_index].move
+                job = self.job.name if self.job is not None else "?"
+                self._set_fault(
+                    f"timeout: job {job!r} move {self.move_index + 1} ({move}) not in "
+                    f"position within {self.tol:g} rad after {self.timeout_s:g} s")
+        return self.q_setpoint.copy()
+
+    def _in_position(self, q_target: np.ndarray) -> bool:
+        return bool(np.max(np.abs(self.q_measured - q_target)) <= self.tol)
+
+    # --------------------------------------------------------------------------- status
+    def at_home(self) -> bool:
+        """Measured joints within the in-position tolerance of the home point."""
+        return bool(np.max(np.abs(self.q_measured - self.q_home)) <= self.tol)
+
+    def in_zones(self) -> dict[str, bool]:
+        """For each zone, whether the flange or any TCP (FK of the measured joints) is inside."""
+        if not self.zones:
+            return {}
+        pts = self.planner.tcp_points(self.q_measured)
+        return {z: bool(np.any(np.all((pts >= lo) & (pts <= hi), axis=1)))
+                for z, (lo, hi) in self.zones.items()}
+
+    @property
+    def moving(self) -> bool:
+        """A trajectory is active (running, held by a stop, or braking after a fault)."""
+        return bool(self.plans)
+
+    @property
+    def braking_time_s(self) -> float:
+        """Time (s) of a category 2 stop from full path rate: the override ramp."""
+        return 1.0 / self.scaler.ramp_per_s
+
+    def plan_job_duration(self, job: Job | str, q_start: object | None = None) -> float:
+        """Motion time (s) of a job planned from q_start (default: home): its element time."""
+        j = self.jobs[job] if isinstance(job, str) else job
+        q = self.q_home if q_start is None else np.asarray(q_start, dtype=float)
+        return float(sum(p.trajectory.duration for p in self.planner.plan_job(j, q)))
+
+    def plan_sequence(self, job_names: list[str] | tuple[str, ...],
+                      q_start: object | None = None) -> list[float]:
+        """Motion time (s) of each job in turn, each planned from where the previous one ends."""
+        q = self.q_home if q_start is None else np.asarray(q_start, dtype=float)
+        times = []
+        for name in job_names:
+            plans = self.planner.plan_job(self.jobs[name], q)
+            times.append(float(sum(p.trajectory.duration for p in plans)))
+            if plans:
+                q = plans[-1].trajectory.q_end
+        return times
+
+    def describe(self) -> str:
+        """The robot's program as text: taught points, then each job with its moves and times."""
+        lines = [f"robot {self.name}: {self.robot.n} joints, home {self.home!r}, tools "
+                 f"{', '.join(self.tools)}, path rate {self.path_rate_hz:g} Hz"]
+        for name, value in self.points.items():
+            if value.shape == (4, 4):
+                xyz = ", ".join(f"{v:.3f}" for v in value[:3, 3])
+                lines.append(f"  point {name}: pose, TCP at ({xyz}) m")
+            else:
+                deg = ", ".join(f"{v:.1f}" for v in np.degrees(value))
+                lines.append(f"  point {name}: joints ({deg}) deg")
+        q = self.q_home
+        for job in self.jobs.values():
+            try:
+                plans = self.planner.plan_job(job, q)
+                times = [f"{p.move} {p.trajectory.duration:.2f} s" for p in plans]
+                total = f"{sum(p.trajectory.duration for p in plans):.2f} s from home"
+            except PlanningError as exc:
+                times, total = [str(m) for m in job.moves], f"not plannable from home: {exc}"
+            lines.append(f"  job {job.name} (tool {job.tool}): {total}")
+            lines += [f"    {i + 1}. {text}" for i, text in enumerate(times)]
+        return "\n".join(lines)

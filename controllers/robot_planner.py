@@ -1,0 +1,130 @@
+"""Plans the moves of robot jobs into joint trajectories, from taught points and tool frames.
+
+Each move starts where the previous one ends (the robot's setpoint), so a job is planned whole
+at its start and any IK failure or singularity is found before the robot moves. A pose point is
+solved by IK for the branch nearest the start of the move. Each planned move also carries the
+highest TCP speed it reaches at full rate (over every tool of the robot and the flange), which
+the controller uses to scale its path time for reduced speed. Plans are cached: a cycle repeats
+the same moves from the same setpoints.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from cell.errors import CellError, UnreachableError
+from cell.kinematics.dh import DHRobot
+from cell.trajectory import JointTrajectory, joint_move, linear_move, slew
+from controllers.robot_jobs import Job, Move
+
+# Plans kept per controller (moves of a cycle x pallet slots, with room to spare).
+_CACHE_SIZE = 512
+
+
+class PlanningError(CellError):
+    """A move of a job cannot be planned; the message names the job, the move and the cause."""
+
+
+@dataclass(frozen=True)
+class PlannedMove:
+    """A move, its trajectory and the highest TCP speed (m/s) along it at full path rate."""
+
+    move: Move
+    trajectory: JointTrajectory
+    peak_tcp_speed_mps: float
+
+
+class MotionPlanner:
+    """Turns moves into JointTrajectory objects for one robot and its tools."""
+
+    def __init__(self, robot: DHRobot, vmax: np.ndarray, amax: np.ndarray,
+                 points: dict[str, np.ndarray], tools: dict[str, np.ndarray],
+                 tcp_speed_mps: float, tcp_accel_mps2: float, path_rate_hz: float) -> None:
+        self.robot = robot
+        self.vmax = np.asarray(vmax, dtype=float)
+        self.amax = np.asarray(amax, dtype=float)
+        self.points = points
+        self.tools = {k: np.asarray(v, dtype=float) for k, v in tools.items()}
+        # Each tool is flange_T_tcp (frame n of the DH table): it replaces the robot's own tool.
+        self.tool_robots = {k: robot.with_tool(T) for k, T in self.tools.items()}
+        self.flange_robot = robot.with_tool(np.eye(4))
+        self.tcp_speed_mps = float(tcp_speed_mps)
+        self.tcp_accel_mps2 = float(tcp_accel_mps2)
+        self.path_rate_hz = float(path_rate_hz)
+        # The flange and every TCP, as offsets in the flange frame.
+        self._tcp_offsets = np.vstack([np.zeros(3)] + [T[:3, 3] for T in self.tools.values()])
+        self._cache: dict[tuple, PlannedMove] = {}
+
+    def joint_target(self, point: str, tool: str, q_near: np.ndarray) -> np.ndarray:
+        """Joint vector of a taught point: itself, or the IK branch of a pose nearest q_near."""
+        value = self.points[point]
+        if value.shape == (4, 4):
+            sols = self.tool_robots[tool].ik(value, q_near=q_near)
+            if not sols:
+                raise UnreachableError(f"point {point!r} is outside the joint limits")
+            return np.asarray(sols[0], dtype=float)
+        if not self.robot.within_limits(value, tol=1e-9):
+            raise UnreachableError(f"point {point!r} is outside the joint limits")
+        return np.array(value, dtype=float)
+
+    def pose(self, point: str, tool: str) -> np.ndarray:
+        """world_T_tcp of a taught point for the tool."""
+        value = self.points[point]
+        return np.array(value) if value.shape == (4, 4) else self.tool_robots[tool].fk(value)
+
+    def plan_move(self, move: Move, tool: str, q_from: np.ndarray) -> PlannedMove:
+        """Plan one move from joint vector q_from (cached)."""
+        q_from = np.asarray(q_from, dtype=float)
+        key = (move, tool, q_from.tobytes())
+        hit = self._cache.get(key)
+        if hit is not None:
+            return hit
+        if move.kind == "linear":
+            traj = linear_move(
+                self.tool_robots[tool], q_from, self.pose(move.point, tool),
+                self.tcp_speed_mps * move.speed, self.tcp_accel_mps2,
+                vmax=self.vmax, amax=self.amax, rate_hz=self.path_rate_hz)
+        else:
+            target = self.joint_target(move.point, tool, q_from)
+            motion = slew if move.kind == "slew" else joint_move
+            traj = motion(q_from, target, self.vmax, self.amax, speed=move.speed)
+        planned = PlannedMove(move, traj, self.peak_tcp_speed(traj))
+        if len(self._cache) >= _CACHE_SIZE:
+            self._cache.pop(next(iter(self._cache)))
+        self._cache[key] = planned
+        return planned
+
+    def plan_job(self, job: Job, q_from: np.ndarray) -> list[PlannedMove]:
+        """Plan every move of a job in order; PlanningError names the move that fails."""
+        plans: list[PlannedMove] = []
+        q = np.asarray(q_from, dtype=float)
+        for i, move in enumerate(job.moves):
+            try:
+                planned = self.plan_move(move, job.tool, q)
+            except CellError as exc:
+                raise PlanningError(
+                    f"job {job.name!r} move {i + 1} ({move}): {type(exc).__name__}: {exc}") from exc
+            plans.append(planned)
+            q = planned.trajectory.q_end
+        return plans
+
+    def tcp_points(self, q: np.ndarray) -> np.ndarray:
+        """World positions (m) of the flange and of every TCP at joints q, shape (1 + tools, 3)."""
+        T = self.flange_robot.fk(q)
+        return T[:3, 3] + self._tcp_offsets @ T[:3, :3].T
+
+    def tcp_speeds(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        """Linear speed (m/s) of the flange and of every TCP for joint rates qd: v + w x r."""
+        T, J = self.flange_robot.fk_jacobian(q)
+        v, w = J[:3] @ qd, J[3:] @ qd
+        r = self._tcp_offsets @ T[:3, :3].T  # offsets in the world frame
+        return np.linalg.norm(v + np.cross(w, r), axis=1)
+
+    def peak_tcp_speed(self, traj: JointTrajectory) -> float:
+        """Highest TCP speed (m/s) along a trajectory at full rate, sampled at the path rate."""
+        if traj.duration <= 0.0:
+            return 0.0
+        _, q, qd, _ = traj.sample(self.path_rate_hz)
+        return float(max(np.max(self.tcp_speeds(qk, qdk)) for qk, qdk in zip(q, qd)))

@@ -1,0 +1,174 @@
+"""The cell controller's sequences as tables: single gripper and double gripper.
+
+Single gripper (lecture notes, "Sequence control"): (1) pick the raw part at the pick position
+(machine idle); (2) load it into the fixture (machine idle); (3) machine cycle (robot idle, waiting
+at the approach point in front of the door); (4) unload the finished part and place it on the
+pallet (machine idle); (5) back to the pick position.
+
+Double gripper (gripper A carries the raw part, gripper B the finished one): pick a raw part with A
+and wait in front of the machine while it runs; at cycle complete unload the finished part with B
+and load the raw part with A; while the machine runs again place the finished part on the pallet
+and fetch the next raw part. The first cycle finds the machine empty and loads directly.
+
+Jobs: every `job.<name>` action starts the robot job `<name>`; `job.place` and
+`job.place_retract` start `place.<k>` and `place_retract.<k>` for the pallet slot k in use.
+"""
+
+from __future__ import annotations
+
+from controllers.table import State, Table, Transition
+
+VARIANTS: tuple[str, ...] = ("single", "double")
+
+_COMMON_JOBS: tuple[str, ...] = (
+    "home", "pick", "pick_retract", "wait_machine", "load", "load_retract", "unload",
+    "unload_retract",
+)
+
+
+def required_jobs(variant: str, n_slots: int) -> tuple[str, ...]:
+    """Names of the robot jobs the cell controller starts for `variant` with `n_slots` slots."""
+    if variant not in VARIANTS:
+        raise ValueError(f"variant {variant!r} is not one of {VARIANTS}")
+    slots = tuple(f"place.{k}" for k in range(n_slots))
+    retracts = tuple(f"place_retract.{k}" for k in range(n_slots))
+    return _COMMON_JOBS + slots + retracts
+
+
+def _states(names_docs: tuple[tuple[str, str], ...]) -> tuple[State, ...]:
+    # The robot works in every state of the sequence; waits at an interlock are re-categorised
+    # by the interlock's own category (starved at the conveyor, idle at the machine, ...).
+    return tuple(State(n, "idle" if n == "start" else "busy", d) for n, d in names_docs)
+
+
+_SINGLE_STATES = _states((
+    ("start", "power on: wait until the robot takes jobs"),
+    ("homing", "robot moving to home"),
+    ("picking", "robot moving to the raw part at the pick position"),
+    ("grasping", "gripper A closing on the raw part"),
+    ("pick_retracting", "robot lifting the raw part off the conveyor"),
+    ("loading", "robot putting the raw part into the fixture"),
+    ("clamping", "fixture clamping the raw part (gripper still holds it)"),
+    ("releasing_in_fixture", "gripper A opening in the fixture"),
+    ("load_retracting", "robot leaving the machine"),
+    ("cycle_starting", "cycle start requested, waiting for the machine to take it"),
+    ("to_machine", "robot to the approach point; waits there for cycle complete"),
+    ("unloading", "robot reaching the finished part in the fixture"),
+    ("grasping_finished", "gripper A closing on the finished part"),
+    ("unclamping", "fixture unclamping the finished part"),
+    ("unload_retracting", "robot taking the finished part out of the machine"),
+    ("placing", "robot putting the finished part on the pallet slot"),
+    ("releasing_on_pallet", "gripper A opening on the pallet slot"),
+    ("place_retracting", "robot leaving the pallet"),
+))
+
+SINGLE = Table(
+    name="cell (single gripper)",
+    initial="start",
+    states=_SINGLE_STATES,
+    doc="pick -> load -> machine cycle (robot waits) -> unload -> place -> pick",
+    transitions=(
+        Transition("start", "homing", "robot_ready", (), ("job.home",)),
+        Transition("homing", "picking", "robot_done", (), ("job.pick",)),
+        Transition("picking", "grasping", "robot_done", ("raw_part_present",), ("close.gA",)),
+        Transition("grasping", "pick_retracting", "grasp_sensed.gA", (),
+                   ("job.pick_retract", "count.pick")),
+        Transition("pick_retracting", "loading", "robot_done", ("grasp_sensed.gA",),
+                   ("job.load",)),
+        Transition("loading", "clamping", "robot_done", (), ("clamp_req",)),
+        Transition("clamping", "releasing_in_fixture", "part_clamped", (),
+                   ("clamp_req_off", "open.gA", "count.load")),
+        Transition("releasing_in_fixture", "load_retracting", "gripper_open.gA", (),
+                   ("job.load_retract",)),
+        Transition("load_retracting", "cycle_starting", "robot_done", ("robot_clear",),
+                   ("cycle_start",)),
+        Transition("cycle_starting", "to_machine", "cycle_acknowledged", (),
+                   ("cycle_start_off", "job.wait_machine")),
+        Transition("to_machine", "unloading", "robot_done", ("machine_ready", "cycle_complete"),
+                   ("job.unload",)),
+        Transition("unloading", "grasping_finished", "robot_done", ("part_in_fixture",),
+                   ("close.gA",)),
+        Transition("grasping_finished", "unclamping", "grasp_sensed.gA", (), ("unclamp_req",)),
+        Transition("unclamping", "unload_retracting", "part_unclamped", ("grasp_sensed.gA",),
+                   ("unclamp_req_off", "job.unload_retract", "count.unload")),
+        Transition("unload_retracting", "placing", "robot_done", ("grasp_sensed.gA",),
+                   ("job.place",)),
+        Transition("placing", "releasing_on_pallet", "robot_done", (), ("open.gA",)),
+        Transition("releasing_on_pallet", "place_retracting", "gripper_open.gA", (),
+                   ("job.place_retract", "count.place")),
+        Transition("place_retracting", "picking", "robot_done", (), ("job.pick",)),
+    ),
+)
+
+_DOUBLE_STATES = _states((
+    ("start", "power on: wait until the robot takes jobs"),
+    ("homing", "robot moving to home"),
+    ("picking", "robot moving gripper A to the raw part at the pick position"),
+    ("grasping", "gripper A closing on the raw part"),
+    ("pick_retracting", "robot lifting the raw part off the conveyor"),
+    ("to_machine", "robot to the approach point; waits there while the machine runs"),
+    ("unloading", "robot reaching the finished part with gripper B"),
+    ("grasping_finished", "gripper B closing on the finished part"),
+    ("unclamping", "fixture unclamping the finished part"),
+    ("unload_retracting", "robot taking the finished part out with gripper B"),
+    ("loading", "robot putting the raw part into the fixture with gripper A"),
+    ("clamping", "fixture clamping the raw part (gripper A still holds it)"),
+    ("releasing_in_fixture", "gripper A opening in the fixture"),
+    ("load_retracting", "robot leaving the machine"),
+    ("cycle_starting", "cycle start requested, waiting for the machine to take it"),
+    ("cycle_started", "machine running: to the pallet if B holds a part, else to the conveyor"),
+    ("placing", "robot putting the finished part (gripper B) on the pallet slot"),
+    ("releasing_on_pallet", "gripper B opening on the pallet slot"),
+    ("place_retracting", "robot leaving the pallet"),
+))
+
+DOUBLE = Table(
+    name="cell (double gripper)",
+    initial="start",
+    states=_DOUBLE_STATES,
+    doc="pick (A) -> wait at machine -> unload (B) -> load (A) -> cycle start -> place (B) -> pick",
+    transitions=(
+        Transition("start", "homing", "robot_ready", (), ("job.home",)),
+        Transition("homing", "picking", "robot_done", ("gripper_open.gB",), ("job.pick",)),
+        Transition("picking", "grasping", "robot_done", ("raw_part_present",), ("close.gA",)),
+        Transition("grasping", "pick_retracting", "grasp_sensed.gA", (),
+                   ("job.pick_retract", "count.pick")),
+        Transition("pick_retracting", "to_machine", "robot_done", ("grasp_sensed.gA",),
+                   ("job.wait_machine",)),
+        Transition("to_machine", "unloading", "robot_done", ("machine_ready", "cycle_complete"),
+                   ("job.unload",)),
+        Transition("to_machine", "loading", "robot_done", ("machine_ready", "fixture_empty"),
+                   ("job.load",)),
+        Transition("unloading", "grasping_finished", "robot_done", ("part_in_fixture",),
+                   ("close.gB",)),
+        Transition("grasping_finished", "unclamping", "grasp_sensed.gB", (), ("unclamp_req",)),
+        Transition("unclamping", "unload_retracting", "part_unclamped", ("grasp_sensed.gB",),
+                   ("unclamp_req_off", "job.unload_retract", "count.unload")),
+        Transition("unload_retracting", "loading", "robot_done",
+                   ("grasp_sensed.gB", "grasp_sensed.gA"), ("job.load",)),
+        Transition("loading", "clamping", "robot_done", (), ("clamp_req",)),
+        Transition("clamping", "releasing_in_fixture", "part_clamped", (),
+                   ("clamp_req_off", "open.gA", "count.load")),
+        Transition("releasing_in_fixture", "load_retracting", "gripper_open.gA", (),
+                   ("job.load_retract",)),
+        Transition("load_retracting", "cycle_starting", "robot_done", ("robot_clear",),
+                   ("cycle_start",)),
+        Transition("cycle_starting", "cycle_started", "cycle_acknowledged", (),
+                   ("cycle_start_off",)),
+        Transition("cycle_started", "placing", "grasp_sensed.gB", (), ("job.place",)),
+        Transition("cycle_started", "picking", "gripper_open.gB", (), ("job.pick",)),
+        Transition("placing", "releasing_on_pallet", "robot_done", (), ("open.gB",)),
+        Transition("releasing_on_pallet", "place_retracting", "gripper_open.gB", (),
+                   ("job.place_retract", "count.place")),
+        Transition("place_retracting", "picking", "robot_done", (), ("job.pick",)),
+    ),
+)
+
+
+def table_for(variant: str) -> Table:
+    """The sequence table of `variant` ("single" or "double")."""
+    if variant == "single":
+        return SINGLE
+    if variant == "double":
+        return DOUBLE
+    raise ValueError(f"variant {variant!r} is not one of {VARIANTS}")

@@ -1,0 +1,45 @@
+<!--
+  gripper_vacuum scene: the vacuum gripper on a test stand pointing down (flange z = world -z) with
+  its cup face (tcp) on the top face of a 0.05 m / 0.2 kg part resting on a table (top at z = 0.40).
+  Vacuum on with ctrl `gA/cup` = 1 (off = 0); lift with the stand's slide joint (position actuator `lift`,
+  m above the start). A jointed stand, not a mocap body: a mocap body has no velocity, so contact
+  forces at the cup would not see it move. Attached with prefix "gA/" as the cell attaches it.
+  5 ms step, implicitfast.
+-->
+<mujoco model="gripper_vacuum scene">
+  <option timestep="0.005" integrator="implicitfast"/>
+
+  <visual>
+    <headlight diffuse="0.6 0.6 0.6" ambient="0.3 0.3 0.3" specular="0 0 0"/>
+    <global azimuth="60" elevation="-20"/>
+  </visual>
+
+  <asset>
+    <model name="gripper_vacuum" file="gripper_vacuum.xml"/>
+    <texture type="2d" name="groundplane" builtin="checker" mark="edge" rgb1="0.2 0.3 0.4"
+             rgb2="0.1 0.2 0.3" markrgb="0.8 0.8 0.8" width="300" height="300"/>
+    <material name="groundplane" texture="groundplane" texuniform="true" texrepeat="5 5"
+              reflectance="0.2"/>
+  </asset>
+
+  <actuator>
+    <position name="lift" joint="lift" kp="20000" kv="500" ctrlrange="-0.1 0.5"/>
+  </actuator>
+
+  <worldbody>
+    <light pos="0 0 2" dir="0 0 -1" directional="true"/>
+    <geom name="floor" size="0 0 0.05" type="plane" material="groundplane"/>
+    <geom name="table" type="box" size="0.2 0.2 0.02" pos="0 0 0.38" rgba="0.5 0.4 0.3 1"/>
+    <body name="part" pos="0 0 0.425">
+      <freejoint name="part"/>
+      <geom name="part" type="box" size="0.025 0.025 0.025" mass="0.2" rgba="0.8 0.8 0.2 1"/>
+    </body>
+    <!-- flange 0.101 m above the part top (cup 1 mm clear), rotated 180 deg about x: tcp z down -->
+    <body name="mount" pos="0 0 0.551" quat="0 1 0 0">
+      <joint name="lift" type="slide" axis="0 0 -1"/>
+      <geom name="mount" type="cylinder" size="0.03 0.02" pos="0 0 -0.02" mass="1"
+            contype="0" conaffinity="0" rgba="0.4 0.4 0.4 1"/>
+      <attach model="gripper_vacuum" body="gripper" prefix="gA/"/>
+    </body>
+  </worldbody>
+</mujoco>

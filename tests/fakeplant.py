@@ -1,0 +1,292 @@
+"""A fake plant made of signals, with simple timing, to test the controllers without MuJoCo.
+
+Robot jobs take fixed times; the gripper takes `gripper_s` to open or close and senses a grasp
+only if a part is where the gripper is; the door travels in `door_s`, the clamp in `clamp_s`; the
+spindle runs down in `spindle_stop_s`; parts arrive on the conveyor by a schedule and reach the
+pick position after `travel_s` of belt running (the next one `index_s` after the pick); the pallet
+slots fill on release; a swap takes `swap_s`. The plant records every physical violation (door
+closing on the robot, spindle on with the door open, a part dropped, ...) in `violations`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from cell.signals import SignalImage
+from controllers.cell_controller import CellConfig
+from controllers.sequences import required_jobs
+
+JOB_TIMES_S: dict[str, float] = {
+    "home": 1.0, "pick": 1.2, "pick_retract": 0.5, "wait_machine": 1.0, "load": 1.5,
+    "load_retract": 0.6, "unload": 0.8, "unload_retract": 0.6, "place": 1.5,
+    "place_retract": 0.5,
+}
+
+
+@dataclass
+class FakeTimes:
+    """Durations of the fake plant (s)."""
+
+    jobs: dict[str, float] = field(default_factory=lambda: dict(JOB_TIMES_S))
+    gripper_s: float = 0.2
+    door_s: float = 1.0
+    clamp_s: float = 0.2
+    spindle_stop_s: float = 0.3
+    travel_s: float = 2.0
+    index_s: float = 0.3
+    swap_s: float = 5.0
+
+
+@dataclass
+class Part:
+    """A part: its id and whether it has been machined."""
+
+    pid: int
+    finished: bool = False
+    machined_s: float = 0.0
+    progress: float = 0.0  # 0..1 along the conveyor to the pick position
+
+
+@dataclass
+class _Gripper:
+    closed_cmd: bool = False
+    is_open: bool = True
+    grasp: bool = False
+    moving_until: float = -1.0
+    holding: Part | None = None
+
+
+class FakePlant:
+    """The plant side of the signal image for one robot-centred cell (see module docstring)."""
+
+    def __init__(self, cfg: CellConfig, times: FakeTimes, arrivals: list[float],
+                 machining_time_s: float) -> None:
+        self.cfg = cfg
+        self.times = times
+        self.arrivals = sorted(arrivals)
+        self.machining_time_s = machining_time_s
+        self.violations: list[str] = []
+        self.jobs = set(required_jobs(cfg.variant, cfg.n_slots))
+        self.next_arrival = 0
+        self.queue: list[Part] = []
+        self.at_pick: Part | None = None
+        self.fixture: Part | None = None
+        self.slots: list[Part | None] = [None] * cfg.n_slots
+        self.pallet_present = True
+        self.swap_until = -1.0
+        self.pallets_done: list[list[Part]] = []
+        self.door = 1.0  # 1 open, 0 closed
+        self.clamp = 0.0  # 1 closed
+        self.spindle_until = -1.0
+        self.job = ""
+        self.busy = False
+        self.done = False
+        self.job_end = 0.0
+        self.location = "home"
+        self.inside = False
+        self.grippers = {g: _Gripper() for g in cfg.grippers}
+        self._last_start = False
+        self._last_swap = False
+        self._t = 0.0
+
+    # --- signals -----------------------------------------------------------------------------
+    def declare(self, img: SignalImage) -> None:
+        """Declare every plant and robot-interface signal of the contract."""
+        c = self.cfg
+        r, m, cv, pal = c.robot, c.machine, c.conveyor, c.pallet
+        for n, k, v in [
+            (f"{r}.job", "AO", ""), (f"{r}.start", "DO", False), (f"{r}.busy", "DI", False),
+            (f"{r}.done", "DI", False), (f"{r}.fault", "DI", False), (f"{r}.at_home", "DI", False),
+            (f"{r}.in_zone.{m}", "DI", False),
+            (f"{cv}.part_present", "DI", False), (f"{cv}.run", "DO", False),
+            (f"{m}.door_open", "DI", True), (f"{m}.door_closed", "DI", False),
+            (f"{m}.clamp_closed", "DI", False), (f"{m}.clamp_open", "DI", True),
+            (f"{m}.part_present", "DI", False), (f"{m}.spindle_running", "DI", False),
+            (f"{m}.door_cmd", "DO", True), (f"{m}.clamp_cmd", "DO", False),
+            (f"{m}.spindle_cmd", "DO", False), (f"{m}.lamp", "DO", 0),
+            (f"{pal}.present", "DI", True), (f"{pal}.swap", "DO", False),
+        ]:
+            img.declare(n, k, v)
+        for k in range(c.n_slots):
+            img.declare(f"{pal}.slot{k}", "DI", False)
+        for g in c.grippers:
+            img.declare(f"{r}.{g}.close", "DO", False)
+            img.declare(f"{r}.{g}.grasp_ok", "DI", False)
+            img.declare(f"{r}.{g}.open", "DI", True)
+
+    # --- physics -----------------------------------------------------------------------------
+    def step(self, t: float, img: SignalImage) -> None:
+        """Advance the plant to time `t` from the outputs of the last scan, write the inputs."""
+        dt = t - self._t
+        self._t = t
+        c, tm = self.cfg, self.times
+        r, m, cv, pal = c.robot, c.machine, c.conveyor, c.pallet
+        self._robot(t, img)
+        for g, grip in self.grippers.items():
+            self._gripper(t, g, grip, bool(img[f"{r}.{g}.close"]))
+        # machine: door, clamp, spindle
+        door_cmd, clamp_cmd = bool(img[f"{m}.door_cmd"]), bool(img[f"{m}.clamp_cmd"])
+        self.door = _toward(self.door, 1.0 if door_cmd else 0.0, dt / tm.door_s)
+        if self.door < 1.0 and self.inside:
+            self._violate(t, "door not fully open with the robot in the machine")
+        self.clamp = _toward(self.clamp, 1.0 if clamp_cmd else 0.0, dt / tm.clamp_s)
+        if img[f"{m}.spindle_cmd"]:
+            self.spindle_until = t + tm.spindle_stop_s
+            if self.door > 0.0:
+                self._violate(t, "spindle on with the door not closed")
+        spinning = t < self.spindle_until
+        if spinning and self.fixture is not None:
+            if self.clamp < 1.0:
+                self._violate(t, "spindle running with the part not clamped")
+            self.fixture.machined_s += dt
+            if self.fixture.machined_s >= self.machining_time_s - 1e-9:
+                self.fixture.finished = True
+        # conveyor
+        while self.next_arrival < len(self.arrivals) and self.arrivals[self.next_arrival] <= t:
+            self.queue.append(Part(self.next_arrival))
+            self.next_arrival += 1
+        if img[f"{cv}.run"] and self.queue and self.at_pick is None:
+            head = self.queue[0]
+            head.progress += dt / tm.travel_s
+            if head.progress >= 1.0 - 1e-9:
+                self.at_pick = self.queue.pop(0)
+        # pallet
+        swap = bool(img[f"{pal}.swap"])
+        if swap and not self._last_swap and self.pallet_present:
+            self.pallets_done.append([p for p in self.slots if p is not None])
+            self.slots = [None] * c.n_slots
+            self.pallet_present = False
+            self.swap_until = t + tm.swap_s
+        self._last_swap = swap
+        if not self.pallet_present and t >= self.swap_until - 1e-9:
+            self.pallet_present = True
+        # inputs
+        img[f"{r}.busy"] = self.busy
+        img[f"{r}.done"] = self.done
+        img[f"{r}.at_home"] = self.location == "home" and not self.busy
+        img[f"{r}.in_zone.{m}"] = self.inside
+        for g, grip in self.grippers.items():
+            img[f"{r}.{g}.grasp_ok"] = grip.grasp
+            img[f"{r}.{g}.open"] = grip.is_open
+        img[f"{cv}.part_present"] = self.at_pick is not None
+        img[f"{m}.door_open"] = self.door >= 1.0
+        img[f"{m}.door_closed"] = self.door <= 0.0
+        img[f"{m}.clamp_closed"] = self.clamp >= 1.0
+        img[f"{m}.clamp_open"] = self.clamp <= 0.0
+        img[f"{m}.part_present"] = self.fixture is not None
+        img[f"{m}.spindle_running"] = spinning
+        img[f"{pal}.present"] = self.pallet_present
+        for k, p in enumerate(self.slots):
+            img[f"{pal}.slot{k}"] = self.pallet_present and p is not None
+
+    def _robot(self, t: float, img: SignalImage) -> None:
+        r = self.cfg.robot
+        start = bool(img[f"{r}.start"])
+        if start and not self._last_start:
+            job = str(img[f"{r}.job"])
+            if self.busy:
+                self._violate(t, f"job {job} started while busy")
+            if job not in self.jobs:
+                self._violate(t, f"unknown job {job}")
+            for g, grip in self.grippers.items():
+                if t < grip.moving_until:
+                    self._violate(t, f"robot moves while gripper {g} actuates")
+            if job in ("load", "unload"):
+                if self.door < 1.0:
+                    self._violate(t, f"job {job} into the machine with the door not open")
+                self.inside = True
+            self._leave_station(t, job)
+            self.job, self.busy, self.done = job, True, False
+            self.job_end = t + self.times.jobs[job.split(".")[0]]
+        self._last_start = start
+        if self.busy and t >= self.job_end - 1e-9:
+            self.busy, self.done = False, True
+            self.location = self.job
+            if self.job in ("load_retract", "unload_retract"):
+                self.inside = False
+            if self.job == "load":
+                grip = self.grippers["gA"]
+                if grip.holding is not None:
+                    if self.fixture is not None:
+                        self._violate(t, "loaded into an occupied fixture")
+                    self.fixture = grip.holding
+
+    def _leave_station(self, t: float, job: str) -> None:
+        """A job starting moves the robot away: what its grippers hold comes with it."""
+        for g, grip in self.grippers.items():
+            p = grip.holding
+            if p is None:
+                continue
+            if p is self.at_pick:
+                self.at_pick = None
+                if self.queue and self.queue[0].progress >= 1.0 - 1e-9:
+                    self.queue[0].progress = 1.0 - self.times.index_s / self.times.travel_s
+            if p is self.fixture and job != "load":
+                if self.clamp > 0.0:
+                    self._violate(t, f"part pulled out of the clamp by gripper {g}")
+                self.fixture = None
+
+    def _station_part(self, g: str) -> Part | None:
+        loc = self.location
+        if self.busy:
+            return None
+        if loc == "pick" and g == "gA":
+            return self.at_pick
+        if loc == "unload" and g == self.cfg.unload_gripper:
+            return self.fixture
+        return None
+
+    def _gripper(self, t: float, g: str, grip: _Gripper, close: bool) -> None:
+        if close != grip.closed_cmd:
+            grip.closed_cmd = close
+            grip.moving_until = t + self.times.gripper_s
+            grip.is_open = False
+            grip.grasp = False
+            if self.busy:
+                self._violate(t, f"gripper {g} actuated while the robot moves")
+            if not close and grip.holding is not None:
+                self._release(t, g, grip)
+        if t >= grip.moving_until - 1e-9 and grip.moving_until >= 0.0:
+            grip.moving_until = -1.0
+            if grip.closed_cmd:
+                grip.holding = self._station_part(g)
+                grip.grasp = grip.holding is not None
+            else:
+                grip.is_open = True
+
+    def _release(self, t: float, g: str, grip: _Gripper) -> None:
+        p, loc = grip.holding, self.location
+        grip.holding = None
+        assert p is not None
+        if loc == "load" and g == "gA" and self.fixture is p:
+            return
+        if loc.startswith("place.") and g == self.cfg.unload_gripper:
+            k = int(loc.split(".")[1])
+            if not self.pallet_present:
+                self._violate(t, f"part released over slot {k} with no pallet")
+            elif self.slots[k] is not None:
+                self._violate(t, f"part released onto occupied slot {k}")
+            elif not p.finished:
+                self._violate(t, f"raw part {p.pid} placed on the pallet")
+            else:
+                self.slots[k] = p
+            return
+        self._violate(t, f"part {p.pid} dropped by gripper {g} at {loc}")
+
+    def _violate(self, t: float, what: str) -> None:
+        self.violations.append(f"t={t:.2f}: {what}")
+
+    # --- accounting --------------------------------------------------------------------------
+    def parts_on_pallets(self) -> int:
+        """Finished parts placed on pallets (current one and swapped out)."""
+        return sum(p is not None for p in self.slots) + sum(len(x) for x in self.pallets_done)
+
+    def parts_released(self) -> int:
+        """Parts that have arrived on the conveyor."""
+        return self.next_arrival
+
+
+def _toward(x: float, target: float, step: float) -> float:
+    if x < target:
+        return min(target, x + step)
+    return max(target, x - step)
