@@ -129,7 +129,10 @@ def _add_robot(spec: mujoco.MjSpec, scenario: Scenario) -> None:
     flange = spec.site(f"{robot.name}/flange")
     if flange is None:
         raise ModelError(f"models/{robot.model}: the robot has no 'flange' site")
-    spec.attach(device_spec(kind), prefix=f"{robot.name}/g/", site=flange)
+    gripper = device_spec(kind)
+    for body in gripper.bodies:
+        body.gravcomp = 1.0   # the arm's servos carry the tool through actuator gravity compensation
+    spec.attach(gripper, prefix=f"{robot.name}/g/", site=flange)
 
 
 def _add_pallet(spec: mujoco.MjSpec, scenario: Scenario) -> None:

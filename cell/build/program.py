@@ -23,8 +23,9 @@ from cell.scenario import Scenario
 from controllers.robot_jobs import Job, Move
 
 PLACE_GAP_M = 0.002         # release a part this far above the pallet board
-SEAT_GAP_M = 0.001          # ... and above the fixture seat
+SEAT_GAP_M = -0.001         # ... and pressed 1 mm onto the fixture seat, so it is sensed while held
 CARRY_CLEARANCE_M = 0.03    # a carried part's underside clears the fixture jaws by this
+FIXED_JAW_FACE_Y_M = -0.0255  # fixed jaw face in the machine frame (models/machining_centre)
 
 
 @dataclass(frozen=True)
@@ -36,6 +37,15 @@ class Program:
     jobs: dict[str, Job]
     zones: dict[str, tuple[np.ndarray, np.ndarray]]
     point_keys: dict[str, str]      # point -> the scenario key it derives from
+
+
+def _facing(axis_yaw: float, radial_yaw: float) -> float:
+    """The tool x axis along `axis_yaw` or its opposite, whichever is nearer the radial direction
+    from the robot (keeps J6 near zero)."""
+    for cand in (axis_yaw, axis_yaw + np.pi):
+        if np.cos(cand - radial_yaw) >= 0.0:
+            return float(np.arctan2(np.sin(cand), np.cos(cand)))
+    return axis_yaw
 
 
 def _down(yaw: float) -> np.ndarray:
@@ -85,20 +95,29 @@ def build_program(scenario: Scenario, cmap: CellMap) -> Program:
     pick_T = site_pose(data, cmap.pick_site)
     along = pick_T[:3, 0]                      # belt travel direction
     pick = pick_T[:3, 3] - along * half[0] + np.array([0, 0, half[2]])
-    yaw = yaw_to(pick)
+    # Fingers close across the belt (tool y across it), clear of the part stop downstream.
+    yaw = _facing(float(np.arctan2(along[1], along[0])), yaw_to(pick))
     points["pick"] = pose(_down(yaw), pick)
     points["pick_above"] = pose(_down(yaw), pick + [0, 0, lift])
     keys.update(pick="conveyor.pick_xyz", pick_above="conveyor.pick_xyz")
 
     fixture = data.site_xpos[cmap.fixture_site].copy()
-    approach = data.site_xpos[cmap.approach_site].copy()
-    seat = fixture + [0, 0, half[2] + SEAT_GAP_M]
+    door = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, f"{scenario.machine.name}/door")
+    mc_x = data.site_xmat[cmap.fixture_site].reshape(3, 3)[:, 0]   # out through the door
+    door_plane = float((data.xpos[door] - fixture) @ mc_x)
+    approach = fixture + mc_x * (door_plane + scenario.machine.approach_clearance_m)
+    mc_R = data.site_xmat[cmap.fixture_site].reshape(3, 3)
+    # The part is set against the fixed jaw (machine -y), not centred on the fixture site
+    # (models/machining_centre/README.md); fingers close along the machine's x, clear of the jaws.
+    jaw_y = FIXED_JAW_FACE_Y_M + half[1]
+    seat = fixture + mc_R[:, 1] * jaw_y + [0, 0, half[2] + SEAT_GAP_M]
     carry_z = seat[2] + 2 * half[2] + CARRY_CLEARANCE_M
-    yaw = yaw_to(fixture)
+    yaw = _facing(float(np.arctan2(mc_R[1, 1], mc_R[0, 1])), yaw_to(fixture))
     points["mc_fixture"] = pose(_down(yaw), seat)
-    points["mc_above"] = pose(_down(yaw), [fixture[0], fixture[1], carry_z])
+    points["mc_above"] = pose(_down(yaw), [seat[0], seat[1], carry_z])
     points["mc_approach"] = pose(_down(yaw), [approach[0], approach[1], carry_z])
-    keys.update(mc_fixture="machine.xyz", mc_above="machine.xyz", mc_approach="machine.xyz")
+    keys.update(mc_fixture="machine.xyz", mc_above="machine.xyz",
+                mc_approach="machine.approach_clearance_m")
 
     for k, site in enumerate(cmap.slot_sites):
         top = data.site_xpos[site].copy()
@@ -108,8 +127,7 @@ def build_program(scenario: Scenario, cmap: CellMap) -> Program:
         points[f"slot{k}_above"] = pose(_down(yaw), centre + [0, 0, lift])
         keys[f"slot{k}"] = keys[f"slot{k}_above"] = "pallet.xyz"
 
-    jobs = _jobs(scenario, len(cmap.slot_sites))
-    _check_reach(scenario, robot, tools, points, jobs, keys)
+    jobs = _teach(_jobs(scenario, len(cmap.slot_sites)), robot, tools, points, keys, scenario)
     zones = {scenario.machine.name: _machine_zone(cmap, data)}
     return Program(robot=robot, tools=tools, points=points, jobs=jobs, zones=zones, point_keys=keys)
 
@@ -136,21 +154,68 @@ def _jobs(scenario: Scenario, n_slots: int) -> dict[str, Job]:
     return {j.name: j for j in jobs}
 
 
-def _check_reach(scenario: Scenario, robot: DHRobot, tools: dict[str, np.ndarray],
-                 points: dict[str, np.ndarray], jobs: dict[str, Job], keys: dict[str, str]) -> None:
-    """Every Cartesian point of every job has an IK solution within the joint limits."""
-    for job in jobs.values():
+# Reference posture for teaching (rad, beside J1 facing the station): upper arm near vertical,
+# forearm forward, wrist straight; weights favour keeping the arm configuration (J1-J3) over the
+# wrist. This is the configuration data an industrial robot stores with a taught point.
+REF_POSTURE = np.array([0.0, 0.3, 0.3, 0.0, 1.0, 0.0])
+REF_WEIGHTS = np.array([3.0, 2.0, 2.0, 1.0, 0.5, 0.2])
+
+
+def _teach(jobs: dict[str, Job], robot: DHRobot, tools: dict[str, np.ndarray],
+           points: dict[str, np.ndarray], keys: dict[str, str], scenario: Scenario) -> dict[str, Job]:
+    """Teach every Cartesian point of every job as a joint vector `<point>@<tool>`.
+
+    Of the IK solutions within the joint limits (for the pose and for the pose turned half a turn
+    about the tool axis: the fingers are symmetric) the one nearest the reference posture facing
+    the point is taught, so all moves between stations keep one arm configuration. A point with
+    no solution is an error naming its scenario key.
+    """
+    out = {}
+    base = robot.base
+    for name, job in jobs.items():
         r = robot.with_tool(tools[job.tool])
+        moves = []
+        prev = None
         for mv in job.moves:
             target = points[mv.point]
-            if target.shape != (4, 4):
-                continue
-            try:
-                r.ik(target)
-            except UnreachableError as exc:
-                raise ScenarioError(
-                    f"{scenario.source or scenario.name}: {keys[mv.point]}: point '{mv.point}' of job "
-                    f"'{job.name}' ({job.tool}) is out of reach of {scenario.robot.name}: {exc}") from None
+            if target.shape == (4, 4):
+                alias = f"{mv.point}@{job.tool}"
+                if alias not in points:
+                    # A straight line continues the configuration it starts from.
+                    near = prev if mv.kind == "linear" else None
+                    points[alias] = _taught(r, target, base, scenario, mv.point, job, keys, near)
+                    keys[alias] = keys[mv.point]
+                mv = Move(mv.kind, alias, mv.speed)
+            prev = points[mv.point]
+            moves.append(mv)
+        out[name] = Job(job.name, tuple(moves), job.tool)
+    return out
+
+
+def _taught(r: DHRobot, target: np.ndarray, base: np.ndarray, scenario: Scenario, point: str,
+            job: Job, keys: dict[str, str], near: np.ndarray | None = None) -> np.ndarray:
+    p_base = np.linalg.inv(base) @ target[:, 3]
+    ref = REF_POSTURE.copy()
+    ref[0] = np.arctan2(p_base[1], p_base[0])
+    candidates, last_error = [], None
+    for turn in (0.0, np.pi):
+        try:
+            candidates += r.ik(target @ pose(rot_z(turn), [0.0, 0.0, 0.0]), q_near=ref)
+        except UnreachableError as exc:
+            last_error = exc
+    if not candidates:
+        raise ScenarioError(
+            f"{scenario.source or scenario.name}: {keys[point]}: point '{point}' of job "
+            f"'{job.name}' ({job.tool}) is out of reach of {scenario.robot.name}: {last_error}")
+    if near is not None:
+        cost = [float(np.sum((q - near) ** 2)) for q in candidates]
+    else:
+        cost = [float(np.sum(REF_WEIGHTS * _wrap(q - ref) ** 2)) for q in candidates]
+    return np.asarray(candidates[int(np.argmin(cost))], dtype=float)
+
+
+def _wrap(a: np.ndarray) -> np.ndarray:
+    return (a + np.pi) % (2 * np.pi) - np.pi
 
 
 def _machine_zone(cmap: CellMap, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:

@@ -47,7 +47,7 @@ class RobotSpec:
     approach_height_m: float = spec(0.10, lo=0.02, hi=0.4, doc="via points above a station")
     motion: str = spec("joint", choices=("joint", "slew"), doc="motion type between via points")
     job_timeout_s: float = spec(30.0, lo=1.0, hi=600.0)
-    home_yaw_deg: float = spec(-150.0, lo=-170.0, hi=170.0,
+    home_yaw_deg: float = spec(165.0, lo=-170.0, hi=170.0,
                                doc="J1 of the home pose (the model's home keyframe otherwise)")
     home_deg: tuple[float, ...] = spec((), doc="a taught home pose, six joint angles in degrees")
 
@@ -85,8 +85,8 @@ class PartSpec:
 class ConveyorSpec:
     """The infeed conveyor; `pick_xyz` is the part stop on the belt centreline at floor level."""
     name: str = spec("cv1")
-    pick_xyz: tuple[float, ...] = spec((0.0, -0.62, 0.0), length=3)
-    yaw_deg: float = spec(0.0, lo=-360.0, hi=360.0, doc="direction of belt travel")
+    pick_xyz: tuple[float, ...] = spec((0.62, 0.0, 0.0), length=3)
+    yaw_deg: float = spec(-90.0, lo=-360.0, hi=360.0, doc="direction of belt travel")
     speed_mps: float = spec(0.25, lo=0.01, hi=1.0)
 
 
@@ -94,9 +94,11 @@ class ConveyorSpec:
 class MachineSpec:
     """A machining centre, placed by its fixture; yaw turns its door toward the robot."""
     name: str = spec("mc1")
-    xyz: tuple[float, ...] = spec((0.72, 0.0, 0.0), length=3)
-    yaw_deg: float = spec(180.0, lo=-360.0, hi=360.0)
+    xyz: tuple[float, ...] = spec((0.0, -0.80, 0.0), length=3)
+    yaw_deg: float = spec(90.0, lo=-360.0, hi=360.0)
     machining_time_s: float = spec(6.0, lo=0.1, hi=1e5)
+    approach_clearance_m: float = spec(0.25, lo=0.05, hi=1.0,
+                                       doc="the robot waits this far in front of the door")
 
 
 @dataclass(frozen=True)

@@ -198,7 +198,8 @@ class Plant:
             for part in self.ledger.parts:
                 if part.where == "conveyor":
                     dof = c.part_dof[part.body]
-                    self.d.qvel[dof:dof + 6] += -0.0
+                    v = self.d.qvel[dof:dof + 6]
+                    v[v == 0.0] = -0.0   # same value, new bits: MuJoCo wakes the tree
 
     def _drive_tool(self, t: float, name: str, close: bool, scan_s: float) -> None:
         """Ramp the gripper command; weld a part once the grasp is sensed, release on open."""

@@ -4,9 +4,10 @@
   finished part with one, load the raw part with the other, J6 turns 180 degrees between them).
 
   Frame: the robot flange; z along the flange normal, away from the robot. tcp_a at
-  (+0.090, 0, 0.040) with its z axis along flange +x, tcp_b at (-0.090, 0, 0.040) with its z axis
-  along flange -x; both have their y axis (finger travel) along flange +y / -y and their x axis
-  along flange -z. Each module is the parallel gripper's finger set on a compact palm (tcp 0.060
+  (+0.160, 0, 0.090) with its z axis along flange +x, tcp_b at (-0.160, 0, 0.090) with its z axis
+  along flange -x; both have their y axis (finger travel) along the flange axis (+z / -z), so
+  the fingers close in line with the wrist: with the flange pointing into a machine they close
+  along the approach, clear of side-mounted fixture jaws. Each module is the parallel gripper's finger set on a compact palm (tcp 0.060
   from the bracket face). Numbers and sources: README.md.
 -->
 <mujoco model="gripper_double">
@@ -39,12 +40,21 @@
       <geom name="adapter_visual" class="visual" type="cylinder" size="0.0315 0.005" pos="0 0 0.005"
             rgba="0.25 0.25 0.25 1"/>
       <!-- bracket 60 x 60 x 60 mm, z 0.010..0.070 -->
-      <geom name="bracket" class="collision" type="box" size="0.03 0.03 0.03" pos="0 0 0.04"/>
-      <geom name="bracket_visual" class="visual" type="box" size="0.03 0.03 0.03" pos="0 0 0.04"
+      <geom name="bracket" class="collision" type="box" size="0.03 0.03 0.055" pos="0 0 0.065"/>
+      <geom name="bracket_visual" class="visual" type="box" size="0.03 0.03 0.055" pos="0 0 0.065"
             rgba="0.3 0.3 0.32 1"/>
       <!-- gripper a: module frame = its approach frame (z out of the bracket); palm z 0..0.025,
            tcp_a at module z = 0.060 -->
-      <body name="a_palm" pos="0.03 0 0.04" quat="0.70710678 0 0.70710678 0">
+      <!-- extension arms 70 mm long carry each module out from the bracket, so the wrist housing
+           (arm6 link5, r 0.05 m) stays 0.11 m above the working TCP: clear of conveyor rails,
+           fixture jaws and the part -->
+      <geom name="a_arm" class="collision" type="box" size="0.035 0.02 0.02" pos="0.065 0 0.09" mass="0.15"/>
+      <geom name="b_arm" class="collision" type="box" size="0.035 0.02 0.02" pos="-0.065 0 0.09" mass="0.15"/>
+      <geom name="a_arm_visual" class="visual" type="box" size="0.035 0.02 0.02" pos="0.065 0 0.09"
+            rgba="0.3 0.3 0.32 1"/>
+      <geom name="b_arm_visual" class="visual" type="box" size="0.035 0.02 0.02" pos="-0.065 0 0.09"
+            rgba="0.3 0.3 0.32 1"/>
+      <body name="a_palm" pos="0.10 0 0.09" quat="0.5 0.5 0.5 0.5">
         <inertial pos="0 0 0.0125" mass="0.45" diaginertia="0.0006 0.0001 0.0006"/>
         <geom name="a_palm" class="collision" type="box" size="0.025 0.06 0.0125" pos="0 0 0.0125"/>
         <geom name="a_palm_visual" class="visual" type="box" size="0.025 0.06 0.0125" pos="0 0 0.0125"
@@ -75,7 +85,7 @@
       </body>
       <!-- gripper b: module frame = its approach frame (z out of the bracket); palm z 0..0.025,
            tcp_b at module z = 0.060 -->
-      <body name="b_palm" pos="-0.03 0 0.04" quat="0 -0.70710678 0 0.70710678">
+      <body name="b_palm" pos="-0.10 0 0.09" quat="-0.5 -0.5 0.5 0.5">
         <inertial pos="0 0 0.0125" mass="0.45" diaginertia="0.0006 0.0001 0.0006"/>
         <geom name="b_palm" class="collision" type="box" size="0.025 0.06 0.0125" pos="0 0 0.0125"/>
         <geom name="b_palm_visual" class="visual" type="box" size="0.025 0.06 0.0125" pos="0 0 0.0125"

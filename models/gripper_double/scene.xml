@@ -35,8 +35,8 @@
       <freejoint name="part"/>
       <geom name="part" type="box" size="0.025 0.025 0.025" mass="0.2" rgba="0.8 0.8 0.2 1"/>
     </body>
-    <!-- flange rotated +90 deg about y (flange x = world -z): tcp_a = mount + (0.04, 0, -0.09) -->
-    <body name="mount" pos="-0.04 0 0.515" quat="0.70710678 0 0.70710678 0">
+    <!-- flange rotated +90 deg about y (flange x = world -z): tcp_a = mount + (0.09, 0, -0.16) -->
+    <body name="mount" pos="-0.09 0 0.585" quat="0.70710678 0 0.70710678 0">
       <joint name="lift" type="slide" axis="-1 0 0"/>
       <geom name="mount" type="cylinder" size="0.03 0.02" pos="0 0 -0.02" mass="1"
             contype="0" conaffinity="0" rgba="0.4 0.4 0.4 1"/>

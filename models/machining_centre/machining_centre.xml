@@ -26,8 +26,8 @@
     </default>
     <default class="door">
       <!-- door drive: force-limited position servo; travel speed limited by the drive's damping,
-           v_max = forcerange / damping = 100 N / 300 N s/m = 0.33 m/s -->
-      <joint type="slide" damping="300" armature="1"/>
+           v_max = forcerange / damping = 100 N / 150 N s/m = 0.67 m/s -->
+      <joint type="slide" damping="150" armature="1"/>
       <position kp="5000" forcerange="-100 100"/>
     </default>
     <default class="clamp">
@@ -43,15 +43,16 @@
       <geom name="bed" class="collision" type="box" size="0.40 0.45 0.40" pos="-0.15 0 0.40"/>
       <geom name="bed_visual" class="visual" type="box" size="0.40 0.45 0.40" pos="-0.15 0 0.40"
             rgba="0.55 0.58 0.62 1"/>
-      <!-- front wall x 0.23..0.25 around the opening y -0.20..0.20, z 0.80..1.15 -->
+      <!-- front wall x 0.23..0.25 around the opening y -0.20..0.20, z 0.80..1.40 (tall enough for
+           the arm6 forearm and wrist reaching the fixture from above) -->
       <geom name="front_left" class="collision" type="box" size="0.01 0.125 0.50" pos="0.24 0.325 1.30"/>
       <geom name="front_right" class="collision" type="box" size="0.01 0.125 0.50" pos="0.24 -0.325 1.30"/>
-      <geom name="lintel" class="collision" type="box" size="0.01 0.20 0.325" pos="0.24 0 1.475"/>
+      <geom name="lintel" class="collision" type="box" size="0.01 0.20 0.20" pos="0.24 0 1.60"/>
       <geom name="front_left_visual" class="visual" type="box" size="0.01 0.125 0.50"
             pos="0.24 0.325 1.30" rgba="0.85 0.86 0.88 1"/>
       <geom name="front_right_visual" class="visual" type="box" size="0.01 0.125 0.50"
             pos="0.24 -0.325 1.30" rgba="0.85 0.86 0.88 1"/>
-      <geom name="lintel_visual" class="visual" type="box" size="0.01 0.20 0.325" pos="0.24 0 1.475"
+      <geom name="lintel_visual" class="visual" type="box" size="0.01 0.20 0.20" pos="0.24 0 1.60"
             rgba="0.85 0.86 0.88 1"/>
       <!-- side walls, back wall, roof -->
       <geom name="side_left" class="collision" type="box" size="0.39 0.01 0.50" pos="-0.16 0.44 1.30"/>
@@ -94,25 +95,25 @@
               rgba="0.2 0.4 0.7 1"/>
       </body>
 
-      <!-- door: 0.44 x 0.38 m panel 5 mm in front of the wall, open = up by 0.40 m -->
-      <body name="door" pos="0.26 0 0.98" gravcomp="1">
-        <joint name="door" class="door" axis="0 0 1" range="0 0.40"/>
-        <geom name="door" class="collision" type="box" size="0.005 0.22 0.19" mass="6"/>
-        <geom name="door_visual" class="visual" type="box" size="0.005 0.22 0.19"
+      <!-- door: 0.44 x 0.64 m panel 5 mm in front of the wall, open = up by 0.62 m -->
+      <body name="door" pos="0.26 0 1.10" gravcomp="1">
+        <joint name="door" class="door" axis="0 0 1" range="0 0.62"/>
+        <geom name="door" class="collision" type="box" size="0.005 0.22 0.32" mass="8"/>
+        <geom name="door_visual" class="visual" type="box" size="0.005 0.22 0.32"
               rgba="0.85 0.86 0.88 1"/>
         <geom name="door_window" class="visual" type="box" size="0.006 0.15 0.10" pos="0 0 0.03"
               rgba="0.4 0.6 0.8 0.6"/>
       </body>
 
-      <!-- spindle head on a column at the back; nose at z = 1.25, tool tip at z = 1.20
-           (50 mm above the opening's top edge, so a loading robot's wrist passes under it) -->
+      <!-- spindle head on a column at the back; nose at z = 1.45, tool tip at z = 1.35
+           (above the loading robot's wrist and forearm, which reach in under it) -->
       <geom name="column" class="collision" type="box" size="0.06 0.10 0.45" pos="-0.46 0 1.35"/>
-      <geom name="spindle_head" class="collision" type="box" size="0.26 0.08 0.10" pos="-0.14 0 1.40"/>
+      <geom name="spindle_head" class="collision" type="box" size="0.26 0.08 0.10" pos="-0.14 0 1.60"/>
       <geom name="column_visual" class="visual" type="box" size="0.06 0.10 0.45" pos="-0.46 0 1.35"
             rgba="0.3 0.45 0.6 1"/>
       <geom name="spindle_head_visual" class="visual" type="box" size="0.26 0.08 0.10"
-            pos="-0.14 0 1.40" rgba="0.3 0.45 0.6 1"/>
-      <body name="spindle" pos="0 0 1.30">
+            pos="-0.14 0 1.60" rgba="0.3 0.45 0.6 1"/>
+      <body name="spindle" pos="0 0 1.50">
         <joint name="spindle" type="hinge" axis="0 0 1" armature="0.01"/>
         <geom name="spindle_nose" class="collision" type="cylinder" size="0.04 0.025" pos="0 0 -0.025"
               mass="2"/>
@@ -142,7 +143,7 @@
   </contact>
 
   <actuator>
-    <position name="door" class="door" joint="door" ctrlrange="0 0.40"/>
+    <position name="door" class="door" joint="door" ctrlrange="0 0.62"/>
     <position name="clamp" class="clamp" joint="clamp" ctrlrange="0 0.032"/>
     <!-- spindle: 8000 rpm = 837.8 rad/s, 10 N m motor -->
     <velocity name="spindle" joint="spindle" kv="0.1" ctrlrange="0 837.8" forcerange="-10 10"/>
