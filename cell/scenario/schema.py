@@ -6,18 +6,10 @@ A field's metadata may carry `lo`/`hi` (inclusive range), `choices`, `length` (f
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import Any
+from dataclasses import dataclass
 
-
-def spec(default: Any = None, *, lo: float | None = None, hi: float | None = None,
-         choices: tuple[str, ...] | None = None, length: int | None = None, doc: str = "",
-         factory: Any = None) -> Any:
-    """A dataclass field with the loader's metadata."""
-    meta = {"lo": lo, "hi": hi, "choices": choices, "length": length, "doc": doc}
-    if factory is not None:
-        return field(default_factory=factory, metadata=meta)
-    return field(default=default, metadata=meta)
+from cell.scenario.events import EventSpec
+from cell.scenario.schema_fields import spec
 
 
 @dataclass(frozen=True)
@@ -127,4 +119,5 @@ class Scenario:
     conveyor: ConveyorSpec = spec(factory=ConveyorSpec)
     machine: MachineSpec = spec(factory=MachineSpec)
     pallet: PalletSpec = spec(factory=PalletSpec)
+    events: tuple[EventSpec, ...] = spec((), doc="[[events]]: operator, e-stop, reset, faults")
     source: str = spec("", doc="the file it was loaded from (set by the loader)")

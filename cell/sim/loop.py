@@ -25,6 +25,16 @@ class ScanLogic(Protocol):
     def scan(self, t: float, image) -> None: ...
 
 
+class PlantIO(Protocol):
+    """A plant-side block with its own sensors and actuators (safety devices, fault injection):
+    `read` runs right after the plant's inputs are sampled, `write` right after its outputs are
+    applied, once per scan each."""
+
+    def read(self, t: float, image) -> None: ...
+
+    def write(self, t: float, image) -> None: ...
+
+
 @dataclass
 class Contacts:
     """Unwanted contacts seen during the run (robot against machine, conveyor, fence...)."""
@@ -53,7 +63,8 @@ class Simulation:
     def __init__(self, plant: Plant, image, robot_ctrl, logic: list[ScanLogic], *,
                  scan_s: float, path_rate_hz: float, source: str = "scenario",
                  watch: tuple[np.ndarray, dict[int, str]] | None = None,
-                 recorder=None, on_scan: Callable[[float], None] | None = None) -> None:
+                 recorder=None, on_scan: Callable[[float], None] | None = None,
+                 io_blocks: list[PlantIO] | None = None) -> None:
         self.plant = plant
         self.image = image
         self.robot = robot_ctrl
@@ -64,6 +75,7 @@ class Simulation:
         self.n_path = whole_multiple(1.0 / path_rate_hz, dt, "run.path_rate_hz (as a period)", source)
         self.recorder = recorder
         self.on_scan = on_scan
+        self.io_blocks: list[PlantIO] = list(io_blocks or [])
         self.contacts = Contacts()
         self._watch_mask, self._watch_names = watch if watch else (None, {})
         self.steps = 0
@@ -80,10 +92,14 @@ class Simulation:
         img, plant = self.image, self.plant
         img.set_time(t)
         plant.read_inputs(img)
+        for io in self.io_blocks:
+            io.read(t, img)
         plant.update_parts(t, img, self.scan_s)
         for block in self.logic:
             block.scan(t, img)
         plant.apply_outputs(t, img, self.scan_s)
+        for io in self.io_blocks:
+            io.write(t, img)
         if self._watch_mask is not None:
             self._check_contacts(t)
         if self.on_scan is not None:
