@@ -1,20 +1,55 @@
 """The element-time (analytic) estimate of the cycle, as a commercial tool would add it up.
 
-Robot motion times come from the same trajectory planner the robot controller runs; device
-element times are the nominal figures of the device READMEs. What it leaves out is what the
-simulation adds: I/O handshakes, PLC scan latency, sensor dwell, grasp sensing, waits at
-interlocks. Single gripper: everything in series. Double gripper: the machine cycle overlaps the
-robot's place-and-fetch, so the cycle is the swap at the machine plus the longer of the two.
+Robot motion times come from the same trajectory planner the robot controller runs (each job
+planned from where the previous one ends in the steady cycle); device element times are the
+nominal figures of the device READMEs. What it leaves out is what the simulation adds: I/O
+handshakes, PLC scan latency, sensor dwell, grasp sensing, waits at interlocks.
+
+Single gripper, everything in series:
+    T = robot motion (pick .. place_retract) + 2 (close + open) + 2 clamp + machine
+Double gripper, the machine cycle overlaps the robot's place-and-fetch:
+    T = swap motion (unload .. load_retract) + close + open + 2 clamp
+        + max(machine, outside motion (place .. wait_machine) + close + open)
+with machine = door close + machining time + spindle run-down + door open.
 """
 
 from __future__ import annotations
 
 from typing import Any
 
-# Nominal element times, s (models/machining_centre/README.md, models/gripper_*/README.md).
-DOOR_TRAVEL_S = 1.2        # door open -> closed (or closed -> open), full 0.40 m stroke
-CLAMP_TRAVEL_S = 0.25      # clamp jaw travel to the part
+import numpy as np
+
+# Nominal element times, s (models/machining_centre/README.md "Measured", models/gripper_*/README.md).
+DOOR_TRAVEL_S = 1.0        # door open -> closed (or closed -> open): "about 1 s each"
+SPINDLE_RUNDOWN_S = 0.94   # spindle to 5 % of its speed after stop; the door opens after it
+CLAMP_TRAVEL_S = 0.25      # clamp jaw to the seated part: 0.255 s
 GRIPPER_OPEN_S = 0.10      # fingers from grip to the open limit
+
+# The robot jobs of one steady cycle, in the order the cell controller starts them
+# (controllers/sequences.py); slot 0 stands for every pallet slot.
+SINGLE_CYCLE_JOBS = ("pick", "pick_retract", "load", "load_retract", "wait_machine", "unload",
+                     "unload_retract", "place.0", "place_retract.0")
+# wait_machine runs while the machine cycles (single gripper: from the door, to the door).
+SINGLE_SERIES_JOBS = tuple(j for j in SINGLE_CYCLE_JOBS if j != "wait_machine")
+DOUBLE_SWAP_JOBS = ("unload", "unload_retract", "load", "load_retract")
+DOUBLE_OUTSIDE_JOBS = ("place.0", "place_retract.0", "pick", "pick_retract", "wait_machine")
+DOUBLE_CYCLE_JOBS = DOUBLE_SWAP_JOBS + DOUBLE_OUTSIDE_JOBS
+
+
+def machine_element_s(machining_time_s: float) -> float:
+    """Door close + machining + spindle run-down + door open, s."""
+    return 2 * DOOR_TRAVEL_S + machining_time_s + SPINDLE_RUNDOWN_S
+
+
+def cycle_jobs(double: bool) -> tuple[str, ...]:
+    """The robot jobs of one steady cycle, in order."""
+    return DOUBLE_CYCLE_JOBS if double else SINGLE_CYCLE_JOBS
+
+
+def cycle_start_q(rc: Any, double: bool) -> np.ndarray:
+    """Joint vector at which a steady cycle's first job starts (where the last one ends)."""
+    jobs = cycle_jobs(double)
+    return end_of_jobs(rc, list(jobs), end_of_jobs(rc, list(jobs)))
 
 
 def analytic_cycle(cell: Any) -> tuple[float, dict[str, float]]:
@@ -22,33 +57,29 @@ def analytic_cycle(cell: Any) -> tuple[float, dict[str, float]]:
     sc = cell.scenario
     rc = cell.robot
     close = sc.gripper.close_time_s
-    machining = sc.machine.machining_time_s
-    if sc.gripper.kind == "double":
-        swap_jobs = ["unload", "unload_retract", "load", "load_retract"]
-        outside_jobs = ["place.0", "place_retract.0", "pick", "pick_retract", "wait_machine"]
-        start = _end_of(rc, ["wait_machine"])
-        swap = sum(rc.plan_sequence(swap_jobs, start))
-        outside = sum(rc.plan_sequence(outside_jobs, _end_of(rc, ["load_retract"], start)))
-        grip = 2 * close + 2 * GRIPPER_OPEN_S
-        machine = 2 * DOOR_TRAVEL_S + machining
-        total = swap + grip + 2 * CLAMP_TRAVEL_S + max(machine, outside + close + GRIPPER_OPEN_S)
-        return total, {"robot_swap_s": swap, "robot_outside_s": outside, "gripper_s": grip,
-                       "clamp_s": 2 * CLAMP_TRAVEL_S, "machine_s": machine}
-    jobs = ["pick", "pick_retract", "load", "load_retract", "unload", "unload_retract",
-            "place.0", "place_retract.0"]
-    start = _end_of(rc, ["place.0", "place_retract.0"])
-    robot = sum(rc.plan_sequence(jobs, start))
-    grip = 2 * close + 2 * GRIPPER_OPEN_S
-    machine = 2 * DOOR_TRAVEL_S + machining
+    machine = machine_element_s(sc.machine.machining_time_s)
     clamp = 2 * CLAMP_TRAVEL_S
+    double = sc.gripper.kind == "double"
+    q0 = cycle_start_q(rc, double)
+    if double:
+        swap = sum(rc.plan_sequence(list(DOUBLE_SWAP_JOBS), q0))
+        q_out = end_of_jobs(rc, list(DOUBLE_SWAP_JOBS), q0)
+        outside = sum(rc.plan_sequence(list(DOUBLE_OUTSIDE_JOBS), q_out))
+        grip = close + GRIPPER_OPEN_S          # close B on the finished part, open A in the fixture
+        outside_grip = close + GRIPPER_OPEN_S  # close A on the raw part, open B on the pallet
+        total = swap + grip + clamp + max(machine, outside + outside_grip)
+        return total, {"robot_swap_s": swap, "robot_outside_s": outside,
+                       "gripper_s": grip + outside_grip, "clamp_s": clamp, "machine_s": machine}
+    robot = sum(rc.plan_sequence(list(SINGLE_SERIES_JOBS), q0))
+    grip = 2 * close + 2 * GRIPPER_OPEN_S
     total = robot + grip + machine + clamp
     return total, {"robot_motion_s": robot, "gripper_s": grip, "clamp_s": clamp,
                    "machine_s": machine}
 
 
-def _end_of(rc: Any, jobs: list[str], start=None):
+def end_of_jobs(rc: Any, jobs: list[str], start: np.ndarray | None = None) -> np.ndarray:
     """Joint vector at the end of a job sequence planned from `start` (default: home)."""
-    q = rc.q_home if start is None else start
+    q = rc.q_home if start is None else np.asarray(start, dtype=float)
     for name in jobs:
         plans = rc.planner.plan_job(rc.jobs[name], q)
         if plans:

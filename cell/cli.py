@@ -70,7 +70,7 @@ def _dispatch(args: argparse.Namespace) -> int:
         print(check_scenario(args.scenario))
         return 0
     if args.command == "sequence":
-        from cell.build import describe_sequence
+        from cell.sequence import describe_sequence
         print(describe_sequence(args.scenario))
         return 0
     if args.command == "replay":

@@ -23,15 +23,12 @@ from cell.scenario import Scenario, load
 from cell.signals import SignalImage
 from cell.sim.loop import Simulation
 from cell.sim.plant import Plant
+from cell.timeline import timeline_intervals
 from controllers.cell_controller import CellConfig
 from controllers.machine import MachineConfig
 from controllers.robot import RobotController
 from controllers.scan import Controllers, build_controllers
 
-# Robot zone of a machine, in the machine's frame: from behind the door plane (x = 0.26 m,
-# models/machining_centre) back through the enclosure. The approach point (x = 0.45) is outside.
-ZONE_LOCAL_LO = np.array([-0.60, -0.45, 0.0])
-ZONE_LOCAL_HI = np.array([0.30, 0.45, 2.0])
 GROUPS = {1: "robot", 2: "machine", 3: "conveyor", 4: "pallet"}
 
 
@@ -47,16 +44,6 @@ class Cell:
     robot: RobotController
     sim: Simulation
     events: list[dict[str, Any]] = field(default_factory=list)
-
-
-def _zone(cmap: CellMap, data: mujoco.MjData, machine: str) -> tuple[np.ndarray, np.ndarray]:
-    body = mujoco.mj_name2id(cmap.model, mujoco.mjtObj.mjOBJ_BODY, f"{machine}/machining_centre")
-    R, p = data.xmat[body].reshape(3, 3), data.xpos[body]
-    corners = np.array([[x, y, z] for x in (ZONE_LOCAL_LO[0], ZONE_LOCAL_HI[0])
-                        for y in (ZONE_LOCAL_LO[1], ZONE_LOCAL_HI[1])
-                        for z in (ZONE_LOCAL_LO[2], ZONE_LOCAL_HI[2])])
-    world = corners @ R.T + p
-    return world.min(axis=0), world.max(axis=0)
 
 
 def _watch(cmap: CellMap) -> tuple[np.ndarray, dict[int, str]]:
@@ -87,16 +74,13 @@ def build_cell(scenario: Scenario, recorder=None) -> Cell:
             recorder.event(t, level, kind, detail)
 
     plant = Plant(cmap, scenario, log, home_q=program.points["home"])
-    data = mujoco.MjData(cmap.model)
-    mujoco.mj_kinematics(cmap.model, data)
-    zones = {scenario.machine.name: _zone(cmap, data, scenario.machine.name)}
     spec = load_arm6()
     rs = scenario.robot
     robot = RobotController(
         rs.name, program.robot, spec.vmax * rs.joint_speed, spec.amax * rs.joint_accel,
         program.points, program.jobs, tools=program.tools, tcp_speed_mps=rs.tcp_speed_mps,
         tcp_accel_mps2=rs.tcp_accel_mps2, path_rate_hz=scenario.run.path_rate_hz, home="home",
-        zones=zones, timeout_s=rs.job_timeout_s, q_initial=program.points["home"])
+        zones=program.zones, timeout_s=rs.job_timeout_s, q_initial=program.points["home"])
     variant = "double" if scenario.gripper.kind == "double" else "single"
     cell_cfg = CellConfig(robot=rs.name, machine=scenario.machine.name,
                           conveyor=scenario.conveyor.name, pallet=scenario.pallet.name,
@@ -146,7 +130,8 @@ def make_report(cell: Cell, wall_time_s: float) -> dict[str, Any]:
     extra = {"seed": cell.scenario.run.seed,
              "contacts": [{"t": t, "a": a, "b": b} for (a, b), t in cell.sim.contacts.pairs.items()],
              "timing_s": {"physics": cell.sim.wall_physics_s, "logic_and_signals": cell.sim.wall_logic_s},
-             "signal_changes": len(cell.image.changes)}
+             "signal_changes": len(cell.image.changes),
+             "timeline": timeline_intervals(cell)}
     return build_report(scenario=cell.scenario.name, ledger=cell.plant.ledger, sim_time_s=sim_t,
                         wall_time_s=wall_time_s, utilization=cell.controllers.utilization(sim_t),
                         interlock_waits_s=waits, analytic_cycle_time_s=analytic,
@@ -173,7 +158,7 @@ def run_scenario(name: str | None = None, *, parts: int | None = None,
     recorder = None
     if rrd:
         from cell.recording.session import make_recorder
-        recorder = make_recorder(scenario)
+        recorder = make_recorder(scenario, rrd)
     cell = build_cell(scenario, recorder=recorder)
     if recorder is not None:
         from cell.recording.session import attach_recorder

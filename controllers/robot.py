@@ -36,6 +36,10 @@ REDUCED_SPEED_MARGIN = 0.9
 # A joint is in position (move complete) and at home within this of its setpoint, rad
 # (0.06 deg: under 1 mm at the 0.95 m reach of arm6).
 IN_POSITION_TOL_RAD = 0.001
+# The zone flags are recomputed (FK) only when a measured joint has moved more than this since
+# the last computation, rad: 1e-6 rad moves a point at 1.2 m (flange plus tool) by at most
+# 6 x 1.2 um = 7 um, far below the zone boxes' resolution; a robot at rest costs no FK.
+ZONE_Q_TOL_RAD = 1e-6
 
 
 class SignalAccess(Protocol):
@@ -104,6 +108,14 @@ class RobotController:
         self.fault_reason = ""
         self.t_last: float | None = None
         self.jobs_completed = 0
+        p = name
+        self._sig_in = (f"{p}.job", f"{p}.speed_override", f"{p}.reduced_speed", f"{p}.stop",
+                        f"{p}.start")
+        self._sig_out = (f"{p}.busy", f"{p}.done", f"{p}.fault", f"{p}.fault_reason",
+                         f"{p}.at_home")
+        self._sig_zone = tuple((z, f"{p}.in_zone.{z}") for z in self.zones)
+        self._zone_q: np.ndarray | None = None      # joints the cached zone flags are for
+        self._zone_flags: dict[str, bool] = {}
 
     # --------------------------------------------------------------------------- signals
     def signal_declarations(self) -> list[tuple[str, str, object, str]]:
@@ -135,20 +147,20 @@ class RobotController:
 
     def scan(self, t: float, image: SignalAccess) -> None:
         """One PLC scan: read the robot's inputs, act on a start edge, write its outputs."""
-        p = self.name
-        self.job_selected = str(image[f"{p}.job"])
-        self.speed_override = min(1.0, max(0.0, float(image[f"{p}.speed_override"])))
-        self.reduced_speed = bool(image[f"{p}.reduced_speed"])
-        self.stop = bool(image[f"{p}.stop"])
-        start = bool(image[f"{p}.start"])
+        s_job, s_override, s_reduced, s_stop, s_start = self._sig_in
+        self.job_selected = str(image[s_job])
+        self.speed_override = min(1.0, max(0.0, float(image[s_override])))
+        self.reduced_speed = bool(image[s_reduced])
+        self.stop = bool(image[s_stop])
+        start = bool(image[s_start])
         if self._fell_since_last_scan(image):
             self.start_prev = False  # dropped and raised again between two scans: a new edge
         edge = start and not self.start_prev
         self.start_prev = start
         if edge and not self.busy and not self.plans:  # not while braking after a fault
             # The acknowledgement, visible in the change log even if the job ends at once.
-            image[f"{p}.busy"] = True
-            image[f"{p}.done"] = False
+            image[self._sig_out[0]] = True
+            image[self._sig_out[1]] = False
             self.start_job(self.job_selected)
         self._write_outputs(image)
 
@@ -157,20 +169,25 @@ class RobotController:
         changes = getattr(image, "changes", None)
         if changes is None:
             return False
-        start_sig = f"{self.name}.start"
-        fell = any(rec[1] == start_sig and not rec[2] for rec in changes[self._log_mark:])
-        self._log_mark = len(changes)
+        n = len(changes)
+        if n == self._log_mark:
+            return False
+        start_sig = self._sig_in[4]
+        fell = any(rec[1] == start_sig and not rec[2] for rec in changes[self._log_mark:n])
+        self._log_mark = n
         return fell
 
     def _write_outputs(self, image: SignalAccess) -> None:
-        p = self.name
-        image[f"{p}.busy"] = self.busy
-        image[f"{p}.done"] = self.done
-        image[f"{p}.fault"] = self.fault
-        image[f"{p}.fault_reason"] = self.fault_reason
-        image[f"{p}.at_home"] = self.at_home()
-        for zone, inside in self.in_zones().items():
-            image[f"{p}.in_zone.{zone}"] = inside
+        s_busy, s_done, s_fault, s_reason, s_home = self._sig_out
+        image[s_busy] = self.busy
+        image[s_done] = self.done
+        image[s_fault] = self.fault
+        image[s_reason] = self.fault_reason
+        image[s_home] = self.at_home()
+        if self._sig_zone:
+            flags = self.in_zones()
+            for zone, sig in self._sig_zone:
+                image[sig] = flags[zone]
 
     # --------------------------------------------------------------------------- jobs
     def start_job(self, job_name: str) -> None:
@@ -266,9 +283,14 @@ class RobotController:
         """For each zone, whether the flange or any TCP (FK of the measured joints) is inside."""
         if not self.zones:
             return {}
-        pts = self.planner.tcp_points(self.q_measured)
-        return {z: bool(np.any(np.all((pts >= lo) & (pts <= hi), axis=1)))
-                for z, (lo, hi) in self.zones.items()}
+        q = self.q_measured
+        last = self._zone_q
+        if last is None or float(np.max(np.abs(q - last))) > ZONE_Q_TOL_RAD:
+            pts = self.planner.tcp_points(q)
+            self._zone_q = np.array(q, dtype=float)
+            self._zone_flags = {z: bool(np.any(np.all((pts >= lo) & (pts <= hi), axis=1)))
+                                for z, (lo, hi) in self.zones.items()}
+        return dict(self._zone_flags)
 
     @property
     def moving(self) -> bool:

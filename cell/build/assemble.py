@@ -16,6 +16,7 @@ import mujoco
 import numpy as np
 
 from cell.build.frames import yaw_quat
+from cell.build.safety_layout import add_safety
 from cell.errors import ModelError
 from cell.scenario import Scenario
 
@@ -102,6 +103,8 @@ def build_spec(scenario: Scenario) -> mujoco.MjSpec:
     _add_device(spec, "machining_centre", scenario.machine.name, scenario.machine.xyz,
                 scenario.machine.yaw_deg)
     _add_pallet(spec, scenario)
+    if scenario.safety.enabled:
+        add_safety(spec, scenario, device_spec("operator"))
     _add_parts(spec, scenario)
     return spec
 

@@ -26,6 +26,10 @@ PLACE_GAP_M = 0.002         # release a part this far above the pallet board
 SEAT_GAP_M = -0.001         # ... and pressed 1 mm onto the fixture seat, so it is sensed while held
 CARRY_CLEARANCE_M = 0.03    # a carried part's underside clears the fixture jaws by this
 FIXED_JAW_FACE_Y_M = -0.0255  # fixed jaw face in the machine frame (models/machining_centre)
+# Robot zone of a machine, in the machine's frame: from just outside the door plane (x = 0.26 m,
+# models/machining_centre) back through the enclosure. The approach point lies outside it.
+ZONE_LOCAL_LO = np.array([-0.60, -0.45, 0.0])
+ZONE_LOCAL_HI = np.array([0.30, 0.45, 2.0])
 
 
 @dataclass(frozen=True)
@@ -128,7 +132,7 @@ def build_program(scenario: Scenario, cmap: CellMap) -> Program:
         keys[f"slot{k}"] = keys[f"slot{k}_above"] = "pallet.xyz"
 
     jobs = _teach(_jobs(scenario, len(cmap.slot_sites)), robot, tools, points, keys, scenario)
-    zones = {scenario.machine.name: _machine_zone(cmap, data)}
+    zones = {scenario.machine.name: _machine_zone(cmap, data, scenario.machine.name)}
     return Program(robot=robot, tools=tools, points=points, jobs=jobs, zones=zones, point_keys=keys)
 
 
@@ -218,13 +222,12 @@ def _wrap(a: np.ndarray) -> np.ndarray:
     return (a + np.pi) % (2 * np.pi) - np.pi
 
 
-def _machine_zone(cmap: CellMap, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
-    """An axis-aligned box around the machine's collision geoms: the robot is 'clear' outside it."""
-    lo, hi = np.full(3, np.inf), np.full(3, -np.inf)
-    m = cmap.model
-    for g in range(m.ngeom):
-        if m.geom_bodyid[g] in cmap.machine_bodies and m.geom_contype[g] | m.geom_conaffinity[g]:
-            r = m.geom_rbound[g]
-            lo = np.minimum(lo, data.geom_xpos[g] - r)
-            hi = np.maximum(hi, data.geom_xpos[g] + r)
-    return lo, hi
+def _machine_zone(cmap: CellMap, data: mujoco.MjData, machine: str) -> tuple[np.ndarray, np.ndarray]:
+    """World box of the machine's robot zone (the robot is 'clear' of the machine outside it)."""
+    body = mujoco.mj_name2id(cmap.model, mujoco.mjtObj.mjOBJ_BODY, f"{machine}/machining_centre")
+    R, p = data.xmat[body].reshape(3, 3), data.xpos[body]
+    corners = np.array([[x, y, z] for x in (ZONE_LOCAL_LO[0], ZONE_LOCAL_HI[0])
+                        for y in (ZONE_LOCAL_LO[1], ZONE_LOCAL_HI[1])
+                        for z in (ZONE_LOCAL_LO[2], ZONE_LOCAL_HI[2])])
+    world = corners @ R.T + p
+    return world.min(axis=0), world.max(axis=0)

@@ -3,8 +3,8 @@
 Left: the 3D cell (every geom, and the TCP path as a trail of the last `tcp_trail_s` seconds)
 above the event log. Right: tabs of time
 series: per robot the joint positions, velocities, torques and the TCP speed against its limit;
-per device its signals; controller states; cycle times; and a text log of string signals and
-state names. Collision geoms (MuJoCo group 3 and up) start hidden, as in MuJoCo's own viewer.
+per device its signals; controller states; cycle times; documents such as the run's summary;
+and a text log of string signals and state names. Collision geoms (MuJoCo group 3 and up) start hidden, as in MuJoCo's own viewer.
 """
 
 from __future__ import annotations
@@ -41,9 +41,12 @@ def tcp_trail(seconds: float) -> rrb.VisibleTimeRanges:
 
 
 def default_blueprint(*, robots: Iterable[str], devices: Iterable[str],
-                      hidden_entities: Iterable[str] = (),
+                      hidden_entities: Iterable[str] = (), documents: Iterable[str] = (),
                       tcp_trail_s: float = DEFAULT_TCP_TRAIL_S) -> rrb.Blueprint:
-    """The layout described in the module docstring for the given robots and signal devices."""
+    """The layout described in the module docstring for the given robots and signal devices.
+
+    `documents`: entities holding a TextDocument (the run's summary), each a tab of its own.
+    """
     robots = list(robots)
     overrides: dict[str, rrb.EntityBehavior | rrb.VisibleTimeRanges] = {
         entity: rrb.EntityBehavior(visible=False) for entity in hidden_entities}
@@ -61,6 +64,8 @@ def default_blueprint(*, robots: Iterable[str], devices: Iterable[str],
                                          origin=f"{paths.SIGNALS}/{paths.part(device)}"))
     series.append(rrb.TimeSeriesView(name="controller states", origin=paths.STATE))
     series.append(rrb.TimeSeriesView(name="cycle time (s)", origin=paths.CYCLES))
+    series.extend(rrb.TextDocumentView(name=entity.strip("/") or "document", origin=entity)
+                  for entity in documents)
     text = rrb.TextLogView(name="states and text signals", origin="/",
                            contents=[f"{paths.STATE}/**", f"{paths.SIGNALS}/**", paths.CYCLES])
     return rrb.Blueprint(

@@ -119,6 +119,7 @@ class Recorder:
         self._log = DiscreteLog()
         self._shapes: dict[int, geometry.GeomShape] = {}
         self._colours: dict[int, tuple[list[float], list[np.ndarray]]] = {}
+        self._documents: list[str] = []
         self._saved = False
         self._path: Path | None = None
         if path is not None:
@@ -226,6 +227,13 @@ class Recorder:
             times.append(float(t))
             rows.append(np.array(colour))
 
+    def log_static(self, entity: str, archetypes: Sequence[rr.AsComponents]) -> None:
+        """Static archetypes on `entity` (e.g. the run's summary as a TextDocument)."""
+        self._check_open()
+        self._send(entity, None, list(archetypes))
+        if any(isinstance(a, rr.TextDocument) for a in archetypes):
+            self._documents.append(entity)
+
     # ---- geometry -----------------------------------------------------------------------------
     def log_static_geometry(self, changing_colour: Iterable[int] = ()) -> None:
         """Every geom once, in its own shape and colour, under its body; static bodies' poses.
@@ -300,7 +308,7 @@ class Recorder:
         self._log.send(self._send)
         hidden = [s.entity for s in self._shapes.values() if s.hidden_by_default]
         blueprint = default_blueprint(robots=sorted(self._robots), devices=self._log.devices,
-                                      hidden_entities=hidden)
+                                      hidden_entities=hidden, documents=self._documents)
         try:
             if self._path is None:
                 self._stream.save(str(target), default_blueprint=blueprint)

@@ -9,6 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from cell.scenario.events import EventSpec
+from cell.scenario.safety_schema import SafetySpec
 from cell.scenario.schema_fields import spec
 
 
@@ -119,5 +120,6 @@ class Scenario:
     conveyor: ConveyorSpec = spec(factory=ConveyorSpec)
     machine: MachineSpec = spec(factory=MachineSpec)
     pallet: PalletSpec = spec(factory=PalletSpec)
+    safety: SafetySpec = spec(factory=SafetySpec)
     events: tuple[EventSpec, ...] = spec((), doc="[[events]]: operator, e-stop, reset, faults")
     source: str = spec("", doc="the file it was loaded from (set by the loader)")

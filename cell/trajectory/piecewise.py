@@ -28,18 +28,17 @@ class PiecewisePolynomial:
         self._rest = np.zeros(self.coeffs.shape[2])
 
     def _powers(self, tau: float) -> np.ndarray:
-        """Rows d^i/dt^i of [1, tau, tau^2, ...] for i = 0, 1, 2."""
+        """Rows d^i/dt^i of [1, tau, tau^2, ...] for i = 0, 1, 2 (built from Python floats: a
+        (3, deg+1) array filled element by element costs several times more)."""
         deg = self.degree
-        p = np.zeros((3, deg + 1))
+        row0 = [1.0] * (deg + 1)
         pw = 1.0
         for j in range(deg + 1):
-            p[0, j] = pw
-            if j >= 1:
-                p[1, j] = j * (tau ** (j - 1))
-            if j >= 2:
-                p[2, j] = j * (j - 1) * (tau ** (j - 2))
+            row0[j] = pw
             pw *= tau
-        return p
+        row1 = [0.0] + [j * (tau ** (j - 1)) for j in range(1, deg + 1)]
+        row2 = ([0.0, 0.0] + [j * (j - 1) * (tau ** (j - 2)) for j in range(2, deg + 1)])[:deg + 1]
+        return np.array((row0, row1, row2))
 
     def at_time(self, t: float) -> State:
         """(q, qd, qdd) at t; before 0 the start at rest, after the duration the end at rest."""

@@ -1,0 +1,73 @@
+"""`workcell sequence SCENARIO`: the cell's state tables and the robot's jobs with element times.
+
+Prints, for the composed cell of a scenario (nothing is simulated): the conveyor's, the machine's
+and the cell controller's state tables (with the pallet handling), each as the controller itself
+describes it; then the robot jobs of one steady cycle in the order the cell controller starts
+them, every move with its motion type, target point and planned time, each job planned from
+where the previous one ends (the element times of the analytic estimate); then the estimate.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from cell.analytic import analytic_cycle, cycle_jobs, cycle_start_q
+from cell.runner import Cell, build_cell
+from cell.scenario import load
+from controllers.robot import RobotController
+from controllers.robot_planner import PlanningError
+
+
+def describe_sequence(scenario_name: str | None) -> str:
+    """The state tables, the robot's cycle jobs with planned times, and the analytic estimate."""
+    scenario = load(scenario_name)
+    cell = build_cell(scenario)
+    tables = [item.describe() for item in cell.controllers.items
+              if hasattr(item, "describe") and not isinstance(item, RobotController)]
+    header = (f"{scenario.source}: {scenario.name}, gripper {scenario.gripper.kind}, "
+              f"PLC scan {scenario.run.scan_s * 1000:g} ms, robot path rate "
+              f"{scenario.run.path_rate_hz:g} Hz")
+    return "\n\n".join([header, *tables, robot_cycle_table(cell), _estimate(cell)])
+
+
+def robot_cycle_table(cell: Cell) -> str:
+    """The robot jobs of one steady cycle, each move with its planned time (s)."""
+    rc = cell.robot
+    double = cell.scenario.gripper.kind == "double"
+    q = cycle_start_q(rc, double)
+    rows: list[tuple[str, str, str, str, str]] = []
+    total = 0.0
+    for name in cycle_jobs(double):
+        job = rc.jobs[name]
+        try:
+            plans = rc.planner.plan_job(job, q)
+        except PlanningError as exc:
+            rows.append((name, job.tool, "-", f"not plannable: {exc}", "-"))
+            continue
+        job_s = sum(p.trajectory.duration for p in plans)
+        total += job_s
+        for i, p in enumerate(plans):
+            rows.append((name if i == 0 else "", job.tool if i == 0 else "",
+                         f"{i + 1}. {p.move.kind}", p.move.point, f"{p.trajectory.duration:.3f}"))
+        rows.append(("", "", "", f"job {name}", f"{job_s:.3f}"))
+        if plans:
+            q = plans[-1].trajectory.q_end
+    header = ("job", "tool", "move", "to point", "time s")
+    widths = [max(len(r[i]) for r in [header, *rows]) for i in range(5)]
+    fmt = "  ".join("{:<%d}" % w for w in widths[:4]) + "  {:>%d}" % widths[4]
+    lines = [f"robot {rc.name}: jobs of one steady cycle (each planned from the end of the one "
+             f"before; joints ({_deg(cycle_start_q(rc, double))}) deg at the start)",
+             fmt.format(*header), "  ".join("-" * w for w in widths)]
+    lines += [fmt.format(*r).rstrip() for r in rows]
+    lines.append(f"robot motion in one cycle: {total:.3f} s")
+    return "\n".join(lines)
+
+
+def _deg(q: np.ndarray) -> str:
+    return ", ".join(f"{v:.1f}" for v in np.degrees(q) + 0.0)
+
+
+def _estimate(cell: Cell) -> str:
+    total, breakdown = analytic_cycle(cell)
+    parts = ", ".join(f"{k} {v:.2f}" for k, v in breakdown.items())
+    return f"analytic (element-time) cycle estimate: {total:.2f} s ({parts})"
