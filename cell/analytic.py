@@ -19,7 +19,8 @@ from typing import Any
 
 import numpy as np
 
-# Nominal element times, s (models/machining_centre/README.md "Measured", models/gripper_*/README.md).
+# Nominal element times, s (models/machining_centre/README.md "Measured",
+# models/gripper_parallel/README.md).
 DOOR_TRAVEL_S = 1.0        # door open -> closed (or closed -> open): "about 1 s each"
 SPINDLE_RUNDOWN_S = 0.94   # spindle to 5 % of its speed after stop; the door opens after it
 CLAMP_TRAVEL_S = 0.25      # clamp jaw to the seated part: 0.255 s

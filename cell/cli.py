@@ -60,6 +60,9 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("workcell: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:   # e.g. `workcell sequence | head`: the reader left, nothing to say
+        sys.stderr.close()
+        return 0
 
 
 def _dispatch(args: argparse.Namespace) -> int:
@@ -84,9 +87,25 @@ def _dispatch(args: argparse.Namespace) -> int:
     raise AssertionError(args.command)
 
 
+def _check_run_flags(args: argparse.Namespace) -> None:
+    """--parts, --duration and --seed within the ranges of the scenario keys they override."""
+    import dataclasses
+
+    from cell.errors import ScenarioError
+    from cell.scenario.schema import RunSpec
+    meta = {f.name: f.metadata for f in dataclasses.fields(RunSpec)}
+    for flag, key, value in (("--parts", "parts", args.parts), ("--duration", "duration_s", args.duration),
+                             ("--seed", "seed", args.seed)):
+        lo, hi = meta[key]["lo"], meta[key]["hi"]
+        if value is not None and not lo <= value <= hi:
+            raise ScenarioError(f"{flag}: expected a value in [{lo}, {hi}] (it overrides run.{key}), "
+                                f"got {value}")
+
+
 def _run(args: argparse.Namespace) -> int:
     from cell.report import format_report
     from cell.runner import run_scenario
+    _check_run_flags(args)
     report = run_scenario(args.scenario, parts=args.parts, duration_s=args.duration,
                           seed=args.seed, rrd=args.rrd, progress=not args.quiet and sys.stderr.isatty())
     if args.json == "-":

@@ -7,8 +7,9 @@ trajectory into servo setpoints, MuJoCo steps the position servos in between. Th
 home, over two stations in front of the robot, down to each and back up through its via point,
 then home; every move of the chosen motion type ("slew" | "joint" | "linear"). For each move the
 demo prints the planned time, the simulated time (until the controller finds the joints in
-position), the peak TCP speed measured at the `tcp` site of the simulation (MuJoCo's site
-velocity, not the setpoint) and the final TCP position error against the taught point.
+position), the peak TCP speed planned (DH Jacobian along the trajectory) and measured at the
+`tcp` site of the simulation (MuJoCo's site velocity, not the setpoint), and the final TCP
+position error against the taught point.
 """
 
 from __future__ import annotations
@@ -48,7 +49,8 @@ class MoveResult:
     move: str
     planned_s: float
     simulated_s: float
-    peak_tcp_mps: float
+    planned_peak_tcp_mps: float    # from the trajectory and the DH Jacobian, at full rate
+    peak_tcp_mps: float            # measured at the tcp site of the simulation
     error_m: float
 
 
@@ -86,14 +88,14 @@ def run_demo(motion: str) -> tuple[list[MoveResult], float]:
     vel = np.zeros(6)
     index, t_move, peak = 0, 0.0, 0.0
     results: list[MoveResult] = []
-    planned: list[float] = []
+    planned: list[tuple[float, float]] = []   # (duration s, peak TCP speed m/s) per move
     step = 0
     while data.time < DEMO_TIMEOUT_S:
         if step % n_scan == 0:
             img.set_time(data.time)
             rc.scan(data.time, img)
             if not planned and rc.plans:
-                planned = [p.trajectory.duration for p in rc.plans]
+                planned = [(p.trajectory.duration, p.peak_tcp_speed_mps) for p in rc.plans]
             if img["r1.fault"]:
                 raise CellError(f"robot demo: the robot faulted: {img['r1.fault_reason']}")
         if step % n_path == 0:
@@ -115,23 +117,26 @@ def run_demo(motion: str) -> tuple[list[MoveResult], float]:
 
 
 def _result(rc: RobotController, points: dict[str, np.ndarray], point: str, motion: str,
-            planned_s: float, simulated_s: float, peak: float, tcp_xyz: np.ndarray) -> MoveResult:
+            planned: tuple[float, float], simulated_s: float, peak: float,
+            tcp_xyz: np.ndarray) -> MoveResult:
     target = points[point]
     goal = rc.robot.fk(target)[:3, 3] if target.shape == (6,) else target[:3, 3]
-    return MoveResult(f"{motion} {point}", planned_s, simulated_s, peak,
+    return MoveResult(f"{motion} {point}", planned[0], simulated_s, planned[1], peak,
                       float(np.linalg.norm(tcp_xyz - goal)))
 
 
 def robot_demo(motion: str = "joint") -> str:
     """Run the demo program and describe each move (see the module docstring)."""
     results, t_end = run_demo(motion)
-    lines = [f"arm6 ({SCENE.relative_to(SCENE.parents[2])}): program {' -> '.join(('home',) + PROGRAM)}, "
-             f"{motion} moves, PLC scan {SCAN_S * 1000:g} ms, path rate {PATH_RATE_HZ:g} Hz",
-             f"{'move':<18}{'planned s':>10}{'simulated s':>13}{'peak TCP m/s':>14}"
-             f"{'final error mm':>16}"]
+    program = " -> ".join(("home", *PROGRAM))
+    lines = [f"arm6 ({SCENE.relative_to(SCENE.parents[2])}): program {program}, {motion} moves, "
+             f"PLC scan {SCAN_S * 1000:g} ms, path rate {PATH_RATE_HZ:g} Hz",
+             f"{'move':<18}{'planned s':>10}{'simulated s':>13}{'planned peak TCP m/s':>22}"
+             f"{'measured peak TCP m/s':>23}{'final error mm':>16}"]
     for r in results:
         lines.append(f"{r.move:<18}{r.planned_s:>10.3f}{r.simulated_s:>13.3f}"
-                     f"{r.peak_tcp_mps:>14.3f}{r.error_m * 1000:>16.3f}")
+                     f"{r.planned_peak_tcp_mps:>22.3f}{r.peak_tcp_mps:>23.3f}"
+                     f"{r.error_m * 1000:>16.3f}")
     planned = sum(r.planned_s for r in results)
     lines.append(f"program: {planned:.3f} s planned, {t_end:.3f} s simulated (the servos settle "
                  "into the in-position band at the end of every move)")

@@ -17,6 +17,10 @@ from rich.table import Table
 
 from cell.sim.parts import Ledger
 
+# Interlocks waited at for less than this are listed on one line, not in the table, s (one
+# PLC scan at the fastest scan period of the schema, run.scan_s >= 1 ms).
+WAIT_SHOWN_S = 0.001
+
 
 def stats(values: list[float]) -> dict[str, float | None]:
     """mean, p50, p95, min, max of a list (None when empty)."""
@@ -75,6 +79,11 @@ def build_report(*, scenario: str, ledger: Ledger, sim_time_s: float, wall_time_
     return report
 
 
+def _value(v: Any) -> str:
+    """A scalar of a report section as text: floats to two decimals."""
+    return f"{v:.2f}" if isinstance(v, float) else "-" if v is None else str(v)
+
+
 def _fmt(x: float | None, unit: str = "", digits: int = 2) -> str:
     return "-" if x is None else f"{x:.{digits}f}{unit}"
 
@@ -106,19 +115,25 @@ def format_report(r: dict[str, Any]) -> str:
     w = Table(title="waits at interlocks (s)", show_edge=False)
     w.add_column("interlock")
     w.add_column("total", justify="right")
-    for name, s in sorted(r["interlock_waits_s"].items(), key=lambda kv: -kv[1]):
-        w.add_row(name, _fmt(s))
+    waits = sorted(r["interlock_waits_s"].items(), key=lambda kv: (-kv[1], kv[0]))
+    for name, s in waits:
+        if s >= WAIT_SHOWN_S:
+            w.add_row(name, _fmt(s))
     con.print(w)
+    unused = [name for name, s in waits if s < WAIT_SHOWN_S]
+    if unused:
+        con.print("no wait at: " + ", ".join(unused))
     br = r.get("analytic_breakdown_s", {})
     if br:
         con.print("analytic (element-time) estimate: " + ", ".join(f"{k} {v:.2f}" for k, v in br.items()))
-        gap = (ct["mean"] - r["analytic_cycle_time_s"]) if ct["mean"] is not None else None
+        steady = ct["mean"] is not None and r["parts_completed"] >= 2   # not the start-up alone
+        gap = ct["mean"] - r["analytic_cycle_time_s"] if steady else None
         if gap is not None:
-            con.print(f"simulated minus analytic: {gap:+.2f} s per cycle (handshakes, scan latency, "
-                      "sensor dwell, gripper and door travel, waits)")
+            con.print(f"simulated minus analytic: {gap:+.2f} s per cycle (I/O handshakes, scan "
+                      "latency, sensor dwell, grasp sensing, waits at interlocks)")
     for key in ("safety", "faults"):
         if key in r and r[key]:
-            con.print(f"{key}: " + ", ".join(f"{k} {v}" for k, v in r[key].items()
+            con.print(f"{key}: " + ", ".join(f"{k} {_value(v)}" for k, v in r[key].items()
                                              if not isinstance(v, (list, dict))))
     con.print(f"simulated {r['sim_time_s']:.1f} s in {r['wall_time_s']:.1f} s wall "
               f"(real-time factor {_fmt(r['realtime_factor'], digits=1)})")

@@ -21,10 +21,15 @@ from cell.kinematics.arm6 import load_arm6
 from cell.report import build_report
 from cell.scenario import Scenario, load
 from cell.signals import SignalImage
+from cell.fault_report import faults_section
+from cell.sim.faults import FaultInjector
 from cell.sim.loop import Simulation
 from cell.sim.plant import Plant
+from cell.sim.safety_setup import build_safety
+from cell.build.safety_layout import WATCH_GROUPS, watch_groups
 from cell.timeline import timeline_intervals
 from controllers.cell_controller import CellConfig
+from controllers.cell_faults import FaultConfig
 from controllers.machine import MachineConfig
 from controllers.robot import RobotController
 from controllers.scan import Controllers, build_controllers
@@ -44,6 +49,7 @@ class Cell:
     robot: RobotController
     sim: Simulation
     events: list[dict[str, Any]] = field(default_factory=list)
+    safety: Any = None   # cell.sim.safety_setup.CellSafety when [safety] is enabled
 
 
 def _watch(cmap: CellMap) -> tuple[np.ndarray, dict[int, str]]:
@@ -59,7 +65,9 @@ def _watch(cmap: CellMap) -> tuple[np.ndarray, dict[int, str]]:
             mask[g] = 2
         elif b in cmap.conveyor_bodies:
             mask[g] = 3
-    return mask, GROUPS
+    for g, group in watch_groups(m).items():   # fence, operator, light curtain, floor mat
+        mask[g] = group
+    return mask, {**GROUPS, **WATCH_GROUPS}
 
 
 def build_cell(scenario: Scenario, recorder=None) -> Cell:
@@ -84,20 +92,28 @@ def build_cell(scenario: Scenario, recorder=None) -> Cell:
     variant = "double" if scenario.gripper.kind == "double" else "single"
     cell_cfg = CellConfig(robot=rs.name, machine=scenario.machine.name,
                           conveyor=scenario.conveyor.name, pallet=scenario.pallet.name,
-                          variant=variant, n_slots=len(cmap.slot_sites), name=scenario.name)
+                          variant=variant, n_slots=len(cmap.slot_sites), name=scenario.name,
+                          faults=FaultConfig(grasp_retries=scenario.gripper.grasp_retries,
+                                             machining_time_s=scenario.machine.machining_time_s))
     machine_cfg = MachineConfig(name=scenario.machine.name,
                                 machining_time_s=scenario.machine.machining_time_s,
                                 robot_zones=(f"{rs.name}.in_zone.{scenario.machine.name}",))
     controllers = build_controllers(cell_cfg, machine_cfg)
     controllers.append(robot)
+    safety = build_safety(scenario, cmap, program.tools, plant, robot, log)
+    io_blocks = [safety.io] if safety is not None else []
+    if safety is not None:
+        controllers.insert(0, safety.controller)   # the safety monitor scans first
     image = SignalImage()
     plant.declare(image)
     controllers.declare(image)
     controllers.check_signals(image)
-    sim = Simulation(plant, image, robot, [controllers], scan_s=scenario.run.scan_s,
+    io_blocks.append(FaultInjector(plant, scenario.events, image, scenario.source or scenario.name))
+    servo = safety.servo if safety is not None else robot
+    sim = Simulation(plant, image, servo, [controllers], scan_s=scenario.run.scan_s,
                      path_rate_hz=scenario.run.path_rate_hz, source=scenario.source or scenario.name,
-                     watch=_watch(cmap), recorder=recorder)
-    return Cell(scenario, cmap, program, plant, image, controllers, robot, sim, events)
+                     watch=_watch(cmap), recorder=recorder, io_blocks=io_blocks)
+    return Cell(scenario, cmap, program, plant, image, controllers, robot, sim, events, safety)
 
 
 def run_cell(cell: Cell, parts: int, duration_s: float, progress: bool = False,
@@ -132,6 +148,9 @@ def make_report(cell: Cell, wall_time_s: float) -> dict[str, Any]:
              "timing_s": {"physics": cell.sim.wall_physics_s, "logic_and_signals": cell.sim.wall_logic_s},
              "signal_changes": len(cell.image.changes),
              "timeline": timeline_intervals(cell)}
+    if cell.safety is not None:
+        extra["safety"] = cell.safety.report(sim_t, cell.plant.ledger.counts()["parts_completed"])
+    extra["faults"] = faults_section(cell)
     return build_report(scenario=cell.scenario.name, ledger=cell.plant.ledger, sim_time_s=sim_t,
                         wall_time_s=wall_time_s, utilization=cell.controllers.utilization(sim_t),
                         interlock_waits_s=waits, analytic_cycle_time_s=analytic,

@@ -142,7 +142,8 @@ def draw_timeline(report: dict[str, Any], png_path: str | Path) -> Path:
         axes[1][0].set_title(f"one steady cycle: {window[0]:.2f} s to {window[1]:.2f} s "
                              f"({window[1] - window[0]:.2f} s)", fontsize=10)
     handles = [Patch(color=c, label=k) for k, c in CATEGORY_COLOURS.items()]
-    handles.append(plt.Line2D([], [], color="black", marker="v", linestyle="", label="part completed"))
+    handles.append(plt.Line2D([], [], color="black", marker="v", linestyle="",
+                              label="part completed"))
     fig.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize=8, frameon=False)
     try:
         fig.savefig(path, dpi=110, bbox_inches="tight")

@@ -7,16 +7,19 @@ controller's handshake (`mc1.ready`, `mc1.cycle_running`, `mc1.cycle_complete`; 
 `mc1.cycle_start`, `mc1.clamp_req`, `mc1.unclamp_req`), the photo-eye `cv1.part_present` and
 the pallet's `pal1.present` / `pal1.slot<k>` / `pal1.swap`. It counts picks, loads, unloads and
 places (INT signals `cell.picks` ...) and tells the conveyor controller of each pick through the
-counter `cv1.parts_taken`. The sequences are in `controllers.sequences`.
+counter `cv1.parts_taken`. The sequences are in `controllers.sequences`; wait timeouts,
+plausibility checks, missed grasps and dropped parts in `controllers.cell_faults` (alarms
+`alarm.<name>`, the protective stop `r1.stop` after a drop).
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from cell.errors import ScenarioError
 from cell.signals import SignalImage
+from controllers.cell_faults import FaultConfig, FaultSupervisor
 from controllers.job_handshake import JobHandshake
 from controllers.pallet import PalletHandler
 from controllers.sequences import VARIANTS, required_jobs, table_for
@@ -34,6 +37,7 @@ class CellConfig:
     variant: str = "single"
     n_slots: int = 6
     name: str = "cell"
+    faults: FaultConfig = field(default_factory=FaultConfig)
 
     def __post_init__(self) -> None:
         if self.variant not in VARIANTS:
@@ -90,8 +94,14 @@ class CellController:
         self.waiting_signal = f"{c.name}.waiting_for"
         self.count_signals = {k: f"{c.name}.{k}" for k in ("picks", "loads", "unloads", "places")}
         self.next_slot_signal = f"{c.name}.next_slot"
-        self.sm = StateMachine(table_for(c.variant), self._conditions(), self._actions(),
-                               self.state_signal)
+        conditions = self._conditions()
+        self.faults = FaultSupervisor(r, m, cv, c.grippers, c.variant, c.faults, self.jobs,
+                                      tuple(n for n, x in conditions.items() if x.interlock))
+        conditions.update({x.name: x for x in self.faults.conditions()})
+        actions = self._actions()
+        actions.update({x.name: x for x in self.faults.actions()})
+        self.sm = StateMachine(table_for(c.variant), conditions, actions, self.state_signal)
+        self.faults.sm = self.sm
 
     # --- signals -----------------------------------------------------------------------------
     def declare(self, image: SignalImage) -> None:
@@ -103,6 +113,7 @@ class CellController:
         image.declare(self.next_slot_signal, "INT", 0, "pallet slot to place on next")
         image.declare(f"{self.config.name}.pallet_state", "INT", "in_use", "pallet handling")
         image.declare(self._sig["parts_taken"], "INT", 0, "picks from the conveyor (counter)")
+        self.faults.declare(image)
 
     def signals(self) -> tuple[str, ...]:
         """Every signal this controller reads or writes (checked against the image at build)."""
@@ -110,7 +121,7 @@ class CellController:
         grip = tuple(f"{c.robot}.{g}.{s}" for g in c.grippers for s in ("close", "grasp_ok", "open"))
         return (*self.jobs.signals(), *grip, *self._sig.values(), *self.pallet.signals(),
                 self.state_signal, self.waiting_signal, *self.count_signals.values(),
-                self.next_slot_signal)
+                self.next_slot_signal, *self.faults.signals())
 
     # --- scan --------------------------------------------------------------------------------
     def scan(self, t: float, image: SignalImage) -> None:
@@ -118,7 +129,12 @@ class CellController:
         self.jobs.update(image)
         self.pallet.scan(image)
         sm = self.sm
-        sm.scan(image)
+        event = self.faults.before(t, image)
+        if event is not None:
+            sm.send(event, image)  # one transition per scan: this one instead of a step
+        else:
+            sm.scan(image)
+        self.faults.after(t, image)
         waiting = sm.waiting_for or ""
         if waiting != self._waiting_written:
             self._waiting_written = waiting
@@ -204,14 +220,14 @@ class CellController:
                 img[name] = value
             return do
 
-        pick_guards = ("robot_ready", "raw_part_present", "gripper_open.gA")
+        pick_guards = ("robot_ready", "raw_part_present", "pick_plausible", "gripper_open.gA")
         acts = [
             Action("job.home", job("home"), ("robot_ready",)),
             Action("job.pick", job("pick"), pick_guards, "to the raw part"),
             Action("job.pick_retract", job("pick_retract"), ("robot_ready",)),
             Action("job.wait_machine", job("wait_machine"), ("robot_ready",),
                    "to the approach point in front of the door"),
-            Action("job.load", job("load"), ("robot_ready", "machine_ready", "fixture_empty"),
+            Action("job.load", self._job_load, ("robot_ready", "machine_ready", "fixture_empty"),
                    "into the machine to the fixture"),
             Action("job.load_retract", job("load_retract"), ("robot_ready",)),
             Action("job.unload", job("unload"), ("robot_ready", "machine_ready", "cycle_complete"),
@@ -233,7 +249,7 @@ class CellController:
                    f"{s['unclamp_req']} off"),
             Action("count.pick", self._count_pick, ()),
             Action("count.load", self._count("loads"), ()),
-            Action("count.unload", self._count("unloads"), ()),
+            Action("count.unload", self._count_unload, ()),
             Action("count.place", self._count_place, ()),
         ]
         for g in c.grippers:
@@ -242,6 +258,15 @@ class CellController:
             acts.append(Action(f"open.{g}", write(f"{c.robot}.{g}.close", False),
                                ("robot_done",), f"{c.robot}.{g}.close off"))
         return {a.name: a for a in acts}
+
+    def _job_load(self, image: SignalImage) -> None:
+        self.faults.on_load_start()
+        self.jobs.start(image, "load")
+
+    def _count_unload(self, image: SignalImage) -> None:
+        self.faults.on_unload()
+        self.unloads += 1
+        image[self.count_signals["unloads"]] = self.unloads
 
     def _job_place(self, image: SignalImage) -> None:
         self._slot_in_use = self.pallet.next_slot
@@ -260,6 +285,7 @@ class CellController:
         return do
 
     def _count_pick(self, image: SignalImage) -> None:
+        self.faults.on_pick()
         self.picks += 1
         image[self.count_signals["picks"]] = self.picks
         image[self._sig["parts_taken"]] = self.picks

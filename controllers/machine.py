@@ -11,8 +11,15 @@ Handshake with the cell controller (all INT signals, declared here; prefix = mac
 - `mc1.cycle_complete` (machine -> cell): the cycle has run to its end and the finished part is
   still in the machine (true until the fixture is sensed empty).
 - `mc1.cycle_running` (machine -> cell): from accepting cycle start to the door open again.
+- `mc1.alarm` (machine -> cell): the machine is in fault.
+- `mc1.wait_alarm` (machine -> cell): the interlock the machine has waited at for longer than its
+  timeout (`MACHINE_TIMEOUTS_S`: a door, clamp or spindle that does not reach its switch), "" none.
 These outputs and the lamp (`mc1.lamp`: 1 green running, 2 amber waiting, 3 red fault) follow
 the state and are rewritten every scan, as a PLC rewrites its outputs.
+
+Fault input `mc1.fault` (DI, declared here: the NC's alarm contact, driven plant-side by
+cell.sim.faults): on -> event `fault`; off again -> event `reset` (retried each scan until its
+guards hold). A fault sent by `send("fault")` waits for `send("reset")`.
 
 NC cycle: cycle start -> close the door (interlock: robot clear) -> door closed -> clamp if not
 already -> clamp closed -> spindle on -> `machining_time_s` -> spindle off -> spindle stopped ->
@@ -32,6 +39,13 @@ from controllers.table import State, Table, Transition
 
 # Status lamp codes (contract: mc1.lamp int: 0 off, 1 green, 2 amber, 3 red).
 LAMP_OFF, LAMP_GREEN, LAMP_AMBER, LAMP_RED = 0, 1, 2, 3
+
+# Timeouts of the machine's own waits, s: door travel ~1 s, clamp ~0.3 s, spindle run-down
+# ~1 s on mc1 (models/machining_centre), with a margin of 5-10 times.
+MACHINE_TIMEOUTS_S: dict[str, float] = {
+    "door_open": 10.0, "door_closed": 10.0, "clamp_closed": 5.0, "clamp_is_open": 5.0,
+    "part_clamped": 5.0, "spindle_stopped": 10.0,
+}
 
 _CYCLE = ("door_closing", "cycle_clamping", "machining", "spindle_stopping", "door_opening")
 _READY = ("empty", "loaded", "clamping", "complete", "unclamping", "unloading")
@@ -108,7 +122,9 @@ class MachineController:
             "door_open", "door_closed", "clamp_closed", "clamp_open", "part_present",
             "spindle_running", "door_cmd", "clamp_cmd", "spindle_cmd", "lamp", "ready",
             "cycle_running", "cycle_complete", "cycle_start", "clamp_req", "unclamp_req",
-            "state")}
+            "state", "fault", "alarm", "wait_alarm")}
+        self.faults_seen = 0
+        self._input_fault = False
         self.machined = False
         self.in_cycle = False
         self.cycles_completed = 0
@@ -126,6 +142,9 @@ class MachineController:
         image.declare(s["clamp_req"], "INT", False, "request from the cell: clamp the part")
         image.declare(s["unclamp_req"], "INT", False, "request from the cell: unclamp the part")
         image.declare(s["state"], "INT", MACHINE_TABLE.initial, "machine controller state")
+        image.declare(s["fault"], "DI", False, "machine fault input (NC alarm contact)")
+        image.declare(s["alarm"], "INT", False, "the machine is in fault")
+        image.declare(s["wait_alarm"], "INT", "", "interlock the machine waited too long at")
 
     def signals(self) -> tuple[str, ...]:
         """Every signal this controller reads or writes."""
@@ -137,9 +156,24 @@ class MachineController:
         return self.sm.state
 
     def scan(self, t: float, image: SignalImage) -> None:
-        """One PLC scan: one step of the table, then the status outputs."""
-        self.sm.scan(image)
+        """One PLC scan: the fault input, else one step of the table; then the status outputs."""
+        fault_in = image[self.sig["fault"]] is True
+        state = self.sm.state
+        if fault_in and state != "fault":
+            self.sm.send("fault", image)
+            self._input_fault = True
+            self.faults_seen += 1
+        elif state == "fault" and self._input_fault and not fault_in:
+            if self.sm.send("reset", image):
+                self._input_fault = False
+        else:
+            self.sm.scan(image)
         self._status(image)
+        wait = self.sm.waiting_for
+        limit = MACHINE_TIMEOUTS_S.get(wait or "")
+        late = limit is not None and self.sm.state != "fault" and (
+            self.sm.time_waiting(t) >= limit)
+        image[self.sig["wait_alarm"]] = wait if late and wait else ""
 
     def send(self, event: str, image: SignalImage) -> bool:
         """Fire `fault` or `reset` (SequenceError if forbidden in the current state)."""
@@ -176,6 +210,7 @@ class MachineController:
         else:
             lamp = LAMP_AMBER
         image[s["lamp"]] = lamp
+        image[s["alarm"]] = state == "fault"
         image[s["ready"]] = state in _READY
         image[s["cycle_running"]] = self.in_cycle and state != "fault"
         image[s["cycle_complete"]] = state in ("complete", "unclamping", "unloading")

@@ -114,8 +114,12 @@ class RobotController:
         self._sig_out = (f"{p}.busy", f"{p}.done", f"{p}.fault", f"{p}.fault_reason",
                          f"{p}.at_home")
         self._sig_zone = tuple((z, f"{p}.in_zone.{z}") for z in self.zones)
+        # Recompute zone and home flags when a joint moved more than this (0: on any change).
+        self.status_q_tol_rad = ZONE_Q_TOL_RAD
         self._zone_q: np.ndarray | None = None      # joints the cached zone flags are for
         self._zone_flags: dict[str, bool] = {}
+        self._home_q: np.ndarray | None = None      # joints the cached at_home flag is for
+        self._home_flag = False
 
     # --------------------------------------------------------------------------- signals
     def signal_declarations(self) -> list[tuple[str, str, object, str]]:
@@ -276,8 +280,13 @@ class RobotController:
 
     # --------------------------------------------------------------------------- status
     def at_home(self) -> bool:
-        """Measured joints within the in-position tolerance of the home point."""
-        return bool(np.max(np.abs(self.q_measured - self.q_home)) <= self.tol)
+        """Measured joints within the in-position tolerance of the home point (recomputed when a
+        joint has moved more than `status_q_tol_rad` since the last check)."""
+        q, last = self.q_measured, self._home_q
+        if last is None or float(np.max(np.abs(q - last))) > self.status_q_tol_rad:
+            self._home_q = np.array(q, dtype=float)
+            self._home_flag = bool(np.max(np.abs(q - self.q_home)) <= self.tol)
+        return self._home_flag
 
     def in_zones(self) -> dict[str, bool]:
         """For each zone, whether the flange or any TCP (FK of the measured joints) is inside."""
@@ -285,7 +294,7 @@ class RobotController:
             return {}
         q = self.q_measured
         last = self._zone_q
-        if last is None or float(np.max(np.abs(q - last))) > ZONE_Q_TOL_RAD:
+        if last is None or float(np.max(np.abs(q - last))) > self.status_q_tol_rad:
             pts = self.planner.tcp_points(q)
             self._zone_q = np.array(q, dtype=float)
             self._zone_flags = {z: bool(np.any(np.all((pts >= lo) & (pts <= hi), axis=1)))

@@ -183,7 +183,8 @@ class SafetyController:
         else:
             category, power = NO_STOP, True
         for r in self.config.robots:
-            image[f"{r}.stop"] = stopping
+            request = f"{r}.stop_request"   # the cell controller's fault stop (cell_faults)
+            image[f"{r}.stop"] = stopping or (request in image and bool(image[request]))
             image[f"{r}.reduced_speed"] = state != NORMAL
             image[f"{r}.speed_override"] = self._override
         image["safety.stop_category"] = category

@@ -12,6 +12,14 @@ and fetch the next raw part. The first cycle finds the machine empty and loads d
 
 Jobs: every `job.<name>` action starts the robot job `<name>`; `job.place` and
 `job.place_retract` start `place.<k>` and `place_retract.<k>` for the pallet slot k in use.
+
+Fault handling, in both tables (conditions and actions in `controllers.cell_faults`):
+- missed grasp at the pick (nothing sensed `grasp_timeout_s` after closing): open, close again, up
+  to `grasp_retries` times; then alarm `grasp_failed` and wait for a reset;
+- part dropped in transfer (event `part_dropped`: grasp lost while carrying): protective stop
+  (`r1.stop`), alarm `part_dropped`; after the reset the robot finishes its interrupted move,
+  opens the gripper that lost its part, backs out of the station it is at, goes home (the safe
+  point) and re-enters the sequence at pick (double gripper: where what it still holds belongs).
 """
 
 from __future__ import annotations
@@ -41,6 +49,40 @@ def _states(names_docs: tuple[tuple[str, str], ...]) -> tuple[State, ...]:
     return tuple(State(n, "idle" if n == "start" else "busy", d) for n, d in names_docs)
 
 
+# States of fault recovery; a robot stopped by a fault counts as blocked.
+FAULT_STATES: tuple[State, ...] = (
+    State("regrasp_opening", "busy", "missed grasp: gripper A opening to grasp again"),
+    State("grasp_fault", "blocked", "missed grasp after every retry: alarm, waiting for reset"),
+    State("drop_stopped", "blocked", "part dropped in transfer: protective stop, alarm, waiting "
+          "for reset"),
+    State("drop_resuming", "busy", "reset given: the robot finishes its interrupted move"),
+    State("drop_opening", "busy", "opening the gripper that lost its part"),
+    State("drop_retracting", "busy", "robot backing out of the station it stopped at"),
+    State("drop_homing", "busy", "robot to home, the safe point, before the next part"),
+)
+FAULT_STATE_NAMES: frozenset[str] = frozenset(s.name for s in FAULT_STATES)
+DROP_EVENT = "part_dropped"
+
+_FAULT_TRANSITIONS: tuple[Transition, ...] = (
+    Transition("grasping", "regrasp_opening", "grasp_missed.gA", ("grasp_retry_left",),
+               ("open.gA", "count.retry")),
+    Transition("grasping", "grasp_fault", "grasp_missed.gA", ("no_grasp_retry_left",),
+               ("open.gA", "alarm_on.grasp_failed")),
+    Transition("regrasp_opening", "grasping", "gripper_open.gA", (), ("close.gA",)),
+    Transition("grasp_fault", "picking", "fault_reset", ("gripper_open.gA",),
+               ("alarm_off.grasp_failed", "job.pick")),
+    Transition("*", "drop_stopped", DROP_EVENT, (), ("stop_on", "alarm_on.part_dropped")),
+    Transition("drop_stopped", "drop_resuming", "fault_reset", (),
+               ("stop_off", "alarm_off.part_dropped")),
+    Transition("drop_resuming", "drop_opening", "robot_done", (), ("open.lost",)),
+    Transition("drop_opening", "drop_retracting", "lost_gripper_open", ("station_retract_needed",),
+               ("job.drop_retract",)),
+    Transition("drop_opening", "drop_homing", "lost_gripper_open", ("no_station_retract",),
+               ("job.home",)),
+    Transition("drop_retracting", "drop_homing", "robot_done", (), ("job.home",)),
+)
+
+
 _SINGLE_STATES = _states((
     ("start", "power on: wait until the robot takes jobs"),
     ("homing", "robot moving to home"),
@@ -60,12 +102,13 @@ _SINGLE_STATES = _states((
     ("placing", "robot putting the finished part on the pallet slot"),
     ("releasing_on_pallet", "gripper A opening on the pallet slot"),
     ("place_retracting", "robot leaving the pallet"),
-))
+)) + FAULT_STATES
 
 SINGLE = Table(
     name="cell (single gripper)",
     initial="start",
     states=_SINGLE_STATES,
+    events=(DROP_EVENT,),
     doc="pick -> load -> machine cycle (robot waits) -> unload -> place -> pick",
     transitions=(
         Transition("start", "homing", "robot_ready", (), ("job.home",)),
@@ -97,6 +140,8 @@ SINGLE = Table(
         Transition("releasing_on_pallet", "place_retracting", "gripper_open.gA", (),
                    ("job.place_retract", "count.place")),
         Transition("place_retracting", "picking", "robot_done", (), ("job.pick",)),
+        *_FAULT_TRANSITIONS,
+        Transition("drop_homing", "picking", "robot_done", (), ("job.pick",)),
     ),
 )
 
@@ -120,12 +165,13 @@ _DOUBLE_STATES = _states((
     ("placing", "robot putting the finished part (gripper B) on the pallet slot"),
     ("releasing_on_pallet", "gripper B opening on the pallet slot"),
     ("place_retracting", "robot leaving the pallet"),
-))
+)) + FAULT_STATES
 
 DOUBLE = Table(
     name="cell (double gripper)",
     initial="start",
     states=_DOUBLE_STATES,
+    events=(DROP_EVENT,),
     doc="pick (A) -> wait at machine -> unload (B) -> load (A) -> cycle start -> place (B) -> pick",
     transitions=(
         Transition("start", "homing", "robot_ready", (), ("job.home",)),
@@ -161,6 +207,14 @@ DOUBLE = Table(
         Transition("releasing_on_pallet", "place_retracting", "gripper_open.gB", (),
                    ("job.place_retract", "count.place")),
         Transition("place_retracting", "picking", "robot_done", (), ("job.pick",)),
+        *_FAULT_TRANSITIONS,
+        # re-enter where what the grippers still hold belongs
+        Transition("drop_homing", "picking", "robot_done", ("gripper_open.gA", "gripper_open.gB"),
+                   ("job.pick",)),
+        Transition("drop_homing", "to_machine", "robot_done", ("grasp_sensed.gA",
+                                                               "gripper_open.gB"),
+                   ("job.wait_machine",)),
+        Transition("drop_homing", "placing", "robot_done", ("grasp_sensed.gB",), ("job.place",)),
     ),
 )
 

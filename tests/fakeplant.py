@@ -6,6 +6,10 @@ spindle runs down in `spindle_stop_s`; parts arrive on the conveyor by a schedul
 pick position after `travel_s` of belt running (the next one `index_s` after the pick); the pallet
 slots fill on release; a swap takes `swap_s`. The plant records every physical violation (door
 closing on the robot, spindle on with the door open, a part dropped, ...) in `violations`.
+
+Faults: `r1.stop` holds the running job (its clock stops); `miss_grasps` closes find no part
+(a part askew); `drop(g)` makes gripper g lose its part (air loss: the part is in `dropped`);
+`jammed` stops the belt from moving parts while `cv1.run` is on.
 """
 
 from __future__ import annotations
@@ -88,6 +92,10 @@ class FakePlant:
         self._last_start = False
         self._last_swap = False
         self._t = 0.0
+        self.miss_grasps = 0
+        self.jammed = False
+        self.dropped: list[Part] = []
+        self.stopped_s = 0.0
 
     # --- signals -----------------------------------------------------------------------------
     def declare(self, img: SignalImage) -> None:
@@ -97,6 +105,7 @@ class FakePlant:
         for n, k, v in [
             (f"{r}.job", "AO", ""), (f"{r}.start", "DO", False), (f"{r}.busy", "DI", False),
             (f"{r}.done", "DI", False), (f"{r}.fault", "DI", False), (f"{r}.at_home", "DI", False),
+            (f"{r}.stop", "DO", False), (f"{r}.fault_reason", "INT", ""),
             (f"{r}.in_zone.{m}", "DI", False),
             (f"{cv}.part_present", "DI", False), (f"{cv}.run", "DO", False),
             (f"{m}.door_open", "DI", True), (f"{m}.door_closed", "DI", False),
@@ -121,7 +130,7 @@ class FakePlant:
         self._t = t
         c, tm = self.cfg, self.times
         r, m, cv, pal = c.robot, c.machine, c.conveyor, c.pallet
-        self._robot(t, img)
+        self._robot(t, img, dt)
         for g, grip in self.grippers.items():
             self._gripper(t, g, grip, bool(img[f"{r}.{g}.close"]))
         # machine: door, clamp, spindle
@@ -145,7 +154,7 @@ class FakePlant:
         while self.next_arrival < len(self.arrivals) and self.arrivals[self.next_arrival] <= t:
             self.queue.append(Part(self.next_arrival))
             self.next_arrival += 1
-        if img[f"{cv}.run"] and self.queue and self.at_pick is None:
+        if img[f"{cv}.run"] and not self.jammed and self.queue and self.at_pick is None:
             head = self.queue[0]
             head.progress += dt / tm.travel_s
             if head.progress >= 1.0 - 1e-9:
@@ -179,8 +188,23 @@ class FakePlant:
         for k, p in enumerate(self.slots):
             img[f"{pal}.slot{k}"] = self.pallet_present and p is not None
 
-    def _robot(self, t: float, img: SignalImage) -> None:
+    def drop(self, g: str) -> Part | None:
+        """Gripper `g` loses the part it holds (air loss); the part is out of the cell."""
+        grip = self.grippers[g]
+        p = grip.holding
+        if p is not None:
+            self.dropped.append(p)
+            if p is self.fixture:
+                self.fixture = None
+        grip.holding = None
+        grip.grasp = False
+        return p
+
+    def _robot(self, t: float, img: SignalImage, dt: float) -> None:
         r = self.cfg.robot
+        if self.busy and img[f"{r}.stop"]:
+            self.job_end += dt  # protective stop: the job holds
+            self.stopped_s += dt
         start = bool(img[f"{r}.start"])
         if start and not self._last_start:
             job = str(img[f"{r}.job"])
@@ -248,7 +272,9 @@ class FakePlant:
                 self._release(t, g, grip)
         if t >= grip.moving_until - 1e-9 and grip.moving_until >= 0.0:
             grip.moving_until = -1.0
-            if grip.closed_cmd:
+            if grip.closed_cmd and self.miss_grasps > 0 and self._station_part(g) is not None:
+                self.miss_grasps -= 1  # closes beside the part: nothing sensed
+            elif grip.closed_cmd:
                 grip.holding = self._station_part(g)
                 grip.grasp = grip.holding is not None
             else:

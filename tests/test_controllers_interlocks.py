@@ -36,8 +36,9 @@ CASES = [
          ("r1.job", "home")),
     Case("robot_done", "single", "cell", ("cell", "picking"), "r1.done", False,
          ("r1.gA.close", False)),
-    Case("grasp_sensed.gA", "single", "cell", ("cell", "grasping"), "r1.gA.grasp_ok", False,
-         ("r1.job", "pick")),
+    # (at the pick a missing grasp is retried: tests/test_controllers_faults.py)
+    Case("grasp_sensed.gA", "single", "cell", ("cell", "grasping_finished"), "r1.gA.grasp_ok",
+         False, ("mc1.unclamp_req", False)),
     Case("machine_ready", "single", "cell", ("cell", "pick_retracting"), "mc1.door_open", False,
          ("r1.job", "pick_retract")),
     Case("fixture_empty", "single", "cell", ("cell", "pick_retracting"), "mc1.part_present", True,
@@ -84,6 +85,15 @@ CASES = [
 ]
 
 
+# Interlocks whose wait cannot be made by holding one signal from a state on: where their test is.
+COVERED_ELSEWHERE = {
+    ("cell", "single", "pick_plausible"):
+        "test_controllers_faults.py::test_stuck_photo_eye_blocks_the_pick_and_alarms",
+    ("cell", "single", "lost_gripper_open"):
+        "test_controllers_faults.py::test_a_part_dropped_in_transfer_stops_the_robot_and_...",
+}
+
+
 def _id(c: Case) -> str:
     return f"{c.who}-{c.variant}-{c.interlock}"
 
@@ -127,7 +137,7 @@ def test_waits_while_unmet_and_proceeds_when_met(case: Case) -> None:
 
 
 def test_every_interlock_of_every_table_has_a_case() -> None:
-    covered = {(c.who, c.variant, c.interlock) for c in CASES}
+    covered = {(c.who, c.variant, c.interlock) for c in CASES} | set(COVERED_ELSEWHERE)
     covered |= {(w, "double", n) for w, v, n in covered if v == "single"}
     missing = []
     for variant in ("single", "double"):

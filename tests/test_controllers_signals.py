@@ -95,7 +95,7 @@ def test_rising_edge() -> None:
     assert seen == [False, True, False, False, True, False, False, True]
 
 
-@pytest.mark.parametrize("module", ["cell.signals", "controllers.table"])
+@pytest.mark.parametrize("module", ["cell.signals", "controllers.table", "controllers.alarms"])
 def test_docstring_examples_run(module: str) -> None:
     import doctest
     import importlib

@@ -45,7 +45,7 @@ def recorded_run(path: Path, **kwargs) -> tuple[dict, object]:
 
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(session, "finish_recording", finish)
-        report = run_scenario(None, rrd=str(path), **kwargs)
+        report = run_scenario(kwargs.pop("name", None), rrd=str(path), **kwargs)
     return report, caught["cell"]
 
 
@@ -295,3 +295,43 @@ def test_run_with_rrd_in_a_missing_folder_fails_before_running(
     assert main(["run", "--duration", "1", "--quiet", "--rrd", str(target)]) == EXIT_BAD_INPUT
     err = capsys.readouterr().err
     assert "no_such_folder" in err and "Traceback" not in err
+
+
+# ---- the speed limit under reduced speed -----------------------------------------------------------
+REDUCED_SCENARIO = "safety_warning_zone"   # operator on the floor mat from ~4 s to ~13 s
+REDUCED_RUN_S = 15.0
+REDUCED_SPEED_MPS = 0.25                   # ISO 10218-1 5.6.3 reduced speed, the contract's limit
+BRAKING_GRACE_S = 1.0                      # time allowed to slow down to the limit
+
+
+@pytest.fixture(scope="module")
+def reduced(tmp_path_factory: pytest.TempPathFactory) -> dict:
+    path = tmp_path_factory.mktemp("reduced") / "run.rrd"
+    report, cell = recorded_run(path, name=REDUCED_SCENARIO, duration_s=REDUCED_RUN_S, parts=0)
+    return {"report": report, "cell": cell, "rec": read_recording(path)}
+
+
+def test_speed_limit_rows_where_reduced_speed_is_on(reduced: dict) -> None:
+    """The limit is 0.25 m/s at every frame where r1.reduced_speed holds, and absent elsewhere:
+    a Clear at the first frame after it ends (a hole in the plotted line)."""
+    rec: Recording = reduced["rec"]
+    frames, _ = rec.series("/robot/r1/tcp/speed", SCALARS)
+    sig_t, sig_v = signal_rows(rec, "r1.reduced_speed", False)
+    on = np.asarray(sig_v)[np.searchsorted(sig_t, frames + 1e-9, side="right") - 1] > 0.5
+    limit_t, limit = rec.series("/robot/r1/tcp/speed_limit", SCALARS)
+    assert on.sum() > RATE_HZ and not on.all()
+    np.testing.assert_allclose(limit_t, frames[on], atol=1e-9)
+    assert np.all(np.asarray(limit) == REDUCED_SPEED_MPS)
+    clear_t, _ = rec.series("/robot/r1/tcp/speed_limit", "Clear:is_recursive")
+    ends = frames[1:][on[:-1] & ~on[1:]]
+    np.testing.assert_allclose(clear_t, ends, atol=1e-9)
+
+
+def test_measured_speed_respects_the_limit(reduced: dict) -> None:
+    rec: Recording = reduced["rec"]
+    t, speed = rec.series("/robot/r1/tcp/speed", SCALARS)
+    limit_t, _ = rec.series("/robot/r1/tcp/speed_limit", SCALARS)
+    held = (t >= limit_t[0] + BRAKING_GRACE_S) & (t <= limit_t[-1])
+    assert held.sum() > RATE_HZ
+    assert np.asarray(speed)[held].max() <= REDUCED_SPEED_MPS * 1.02
+    assert "/state/safety" in rec.entities

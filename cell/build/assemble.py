@@ -103,6 +103,7 @@ def build_spec(scenario: Scenario) -> mujoco.MjSpec:
     _add_device(spec, "machining_centre", scenario.machine.name, scenario.machine.xyz,
                 scenario.machine.yaw_deg)
     _add_pallet(spec, scenario)
+    _exclude_machine_internal(spec, scenario)
     if scenario.safety.enabled:
         add_safety(spec, scenario, device_spec("operator"))
     _add_parts(spec, scenario)
@@ -163,6 +164,26 @@ def slot_offsets(scenario: Scenario) -> list[tuple[float, float]]:
         for c in range(pal.cols):
             out.append(((c - (pal.cols - 1) / 2) * px, (r - (pal.rows - 1) / 2) * py))
     return out
+
+
+# The machining centre's moving bodies (models/machining_centre: door on its slide, clamp jaw,
+# spindle) run on their joints with clearance to the enclosure and to each other, so no contact
+# can arise between them and the machine's fixed bodies or the floor. Excluding those body pairs
+# removes only collision tests that find nothing (about 30 box-box narrow-phase tests per step):
+# the contact set, and so the simulation, stays the same. Checked: every step of 200 s of both
+# robot_centred scenarios had no contact between two machine bodies (tests/test_speed_equivalence).
+MACHINE_MOVING = ("door", "clamp_jaw", "spindle")
+MACHINE_FIXED = ("machining_centre", "seat")
+
+
+def _exclude_machine_internal(spec: mujoco.MjSpec, scenario: Scenario) -> None:
+    mc = scenario.machine.name
+    moving = [f"{mc}/{b}" for b in MACHINE_MOVING if spec.body(f"{mc}/{b}") is not None]
+    fixed = [f"{mc}/{b}" for b in MACHINE_FIXED if spec.body(f"{mc}/{b}") is not None] + ["world"]
+    pairs = [(a, b) for a in moving for b in fixed]
+    pairs += [(a, b) for i, a in enumerate(moving) for b in moving[i + 1:]]
+    for a, b in pairs:
+        spec.add_exclude(bodyname1=a, bodyname2=b)
 
 
 def _add_parts(spec: mujoco.MjSpec, scenario: Scenario) -> None:

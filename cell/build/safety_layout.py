@@ -6,6 +6,8 @@ remaining panel ends kept) and the light curtain stands in the fence plane acros
 the side. The floor mat and the operator (models/operator) are placed at their scenario positions.
 `check_curtain` is the load-time ISO 13855 check of the curtain's distance from the hazard, with
 the robot's stopping time measured in the MuJoCo model (cell.safety_stopping).
+The curtain's rangefinder sensors are replaced by the same rays cast once per scan
+(cell.sim.safety_beams): MuJoCo would evaluate them at every physics step.
 """
 
 from __future__ import annotations
@@ -120,8 +122,13 @@ def curtain_geometry(safety: SafetySpec) -> LightCurtainGeometry:
                                 bottom_m=safety.curtain_bottom_m)
 
 
-def add_safety(spec: mujoco.MjSpec, scenario: Scenario, operator: mujoco.MjSpec) -> None:
-    """Add fence, light curtain, floor mat and the operator model `operator` to the cell's spec."""
+def add_safety(spec: mujoco.MjSpec, scenario: Scenario, operator: mujoco.MjSpec,
+               rangefinders: bool = False) -> None:
+    """Add fence, light curtain, floor mat and the operator model `operator` to the cell's spec.
+
+    The curtain's rangefinder sensors are removed unless `rangefinders`: the plant casts the
+    same rays once per scan (cell.sim.safety_beams) instead of MuJoCo at every step.
+    """
     sf = scenario.safety
     _check_sides(sf)
     local_gate = sf.gate_offset_m * float(_rot(fence_yaw_deg(sf))[:, 0] @ np.array(_TANGENT[sf.gate_side]))
@@ -135,8 +142,12 @@ def add_safety(spec: mujoco.MjSpec, scenario: Scenario, operator: mujoco.MjSpec)
     a, _ = opening_segment(sf)
     t = np.array(_TANGENT[sf.curtain_side])
     curtain_yaw = math.atan2(t[1], t[0]) - math.pi / 2.0   # the curtain's beams run along local +y
-    add_light_curtain(spec, CURTAIN, curtain_geometry(sf), pos=(float(a[0]), float(a[1]), 0.0),
+    geometry = curtain_geometry(sf)
+    add_light_curtain(spec, CURTAIN, geometry, pos=(float(a[0]), float(a[1]), 0.0),
                       quat=tuple(yaw_quat(curtain_yaw)))
+    if not rangefinders:
+        for k in range(geometry.n_beams):
+            spec.delete(spec.sensor(f"{CURTAIN}beam{k}"))
     length, width = sf.mat_size_m
     add_floor_mat(spec, MAT, FloorMatGeometry(length_m=length, width_m=width),
                   pos=(sf.mat_xy[0], sf.mat_xy[1], 0.0),

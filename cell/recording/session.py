@@ -105,8 +105,6 @@ class CellRecorder:
         self.path = None if path is None else Path(path)
         self.rate_hz = float(rate_hz)
         self.recorder: Recorder | None = None
-        self.live_events = 0
-        self._cell: Any = None
         self._last_frame_t = -math.inf
 
     # ---- set-up --------------------------------------------------------------------------------
@@ -122,7 +120,7 @@ class CellRecorder:
         model = cmap.model
         rec = Recorder(model, recording_id_seed=recording_seed(self.scenario),
                        rate_hz=self.rate_hz)
-        self.recorder, self._cell = rec, cell
+        self.recorder = rec
         self._robot = self.scenario.robot.name
         self._reduced = f"{self._robot}.reduced_speed"
         self._has_reduced = self._reduced in image
@@ -137,7 +135,9 @@ class CellRecorder:
         self._watched = np.array(sorted({int(g) for g in cmap.part_geoms} | {int(cmap.lamp_geom)}),
                                  dtype=np.intp)
         rec.log_static_geometry(changing_colour=[int(cmap.lamp_geom)])
+        self._all_rgba = model.geom_rgba
         self._rgba = np.array(model.geom_rgba[self._watched])
+        self._rgba_bytes = model.geom_rgba.tobytes()
         self._initial = image.snapshot()
         self._first_change = len(image.changes)
         for sm in state_machines(cell.controllers.items):
@@ -154,8 +154,9 @@ class CellRecorder:
         m = self._model
         mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_SITE, self._tcp, self._vel, 0)
         limit = REDUCED_SPEED_MPS if self._has_reduced and self._image[self._reduced] else math.inf
+        v = self._vel        # [angular; linear] velocity of the TCP site, world orientation
         rec.robot(t, d.qpos[self._qpos], d.qvel[self._qvel], d.actuator_force[self._act],
-                  d.site_xpos[self._tcp], float(np.linalg.norm(self._vel[3:])), limit,
+                  d.site_xpos[self._tcp], math.hypot(v[3], v[4], v[5]), limit,
                   robot=self._robot)
         self._sync_colours(t)
         self._last_frame_t = t
@@ -166,18 +167,22 @@ class CellRecorder:
         The text log itself is written from the report's `events` in `finish`, so every event
         of the report is in it exactly once.
         """
-        self.live_events += 1
         if kind in COLOUR_EVENTS and self.recorder is not None:
             self._sync_colours(t)
 
     def _sync_colours(self, t: float) -> None:
-        rgba = self._model.geom_rgba[self._watched]
-        if np.array_equal(rgba, self._rgba):
+        """Log the watched geoms whose model.geom_rgba changed since the last check."""
+        # Comparing the raw bytes of all geoms' colours (2 KB) costs well under a microsecond;
+        # the watched rows are gathered only when something changed.
+        raw = self._all_rgba.tobytes()
+        if raw == self._rgba_bytes:
             return
+        self._rgba_bytes = raw
+        rgba = self._all_rgba[self._watched]
         changed = np.flatnonzero(np.any(rgba != self._rgba, axis=1))
         for i in changed:
             self.recorder.part_appearance(t, [int(self._watched[i])], np.array(rgba[i]))
-        self._rgba = np.array(rgba)
+        self._rgba = rgba
 
     # ---- after the run -------------------------------------------------------------------------
     def finish(self, cell: Any, report: dict[str, Any], path: str | Path | None = None) -> Path:

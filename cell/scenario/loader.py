@@ -42,10 +42,25 @@ def load(name: str | Path | None = None) -> Scenario:
         data = tomllib.loads(path.read_text())
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(f"{path}: malformed TOML: {exc}") from None
+    except UnicodeDecodeError:
+        raise ScenarioError(f"{path}: not a text file (expected a TOML scenario)") from None
     except OSError as exc:
         raise ScenarioError(f"{path}: cannot read: {exc.strerror}") from None
     scenario = from_dict(Scenario, data, str(path))
+    _check_part(scenario, str(path))
     return dataclasses.replace(scenario, source=str(path))
+
+
+def _check_part(scenario: Scenario, file: str) -> None:
+    """A box part has three edges, a cylinder a diameter and a height, all in (0, 0.2] m."""
+    part = scenario.part
+    want = 3 if part.shape == "box" else 2
+    what = "x y z edges" if part.shape == "box" else "diameter and height"
+    if len(part.size_m) != want:
+        raise ScenarioError(f"{file}: part.size_m: expected {want} numbers ({what}) for a "
+                            f"{part.shape}, got {len(part.size_m)}")
+    if not all(0.0 < v <= 0.2 for v in part.size_m):
+        raise ScenarioError(f"{file}: part.size_m: expected sizes in (0, 0.2] m, got {list(part.size_m)}")
 
 
 def from_dict(cls: type, data: Any, file: str, keypath: str = "") -> Any:

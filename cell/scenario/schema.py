@@ -22,7 +22,6 @@ class RunSpec:
     physics_dt_s: float = spec(0.002, lo=0.0005, hi=0.01, doc="MuJoCo timestep")
     scan_s: float = spec(0.010, lo=0.001, hi=0.1, doc="PLC scan period")
     path_rate_hz: float = spec(250.0, lo=60.0, hi=2000.0, doc="robot path-update rate")
-    quiescent_skip: bool = spec(True, doc="advance the clock over quiescent time without stepping")
 
 
 @dataclass(frozen=True)

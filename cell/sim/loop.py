@@ -78,9 +78,24 @@ class Simulation:
         self.io_blocks: list[PlantIO] = list(io_blocks or [])
         self.contacts = Contacts()
         self._watch_mask, self._watch_names = watch if watch else (None, {})
+        n_groups = int(self._watch_mask.max()) + 1 if self._watch_mask is not None else 1
+        ids = range(n_groups)
+        self._robot_pair = np.array(
+            [[a != 0 and b != 0 and a != b and "robot" in (self._watch_names.get(a), self._watch_names.get(b))
+              for b in ids] for a in ids], dtype=bool)
         self.steps = 0
+        # Wall-time split (s): physics (mj_step), signal exchange (plant inputs and outputs, part
+        # accounting, io blocks, contact watch), controllers (logic blocks' scans and the robot
+        # servo), recording (recorder due/frame), hooks (on_scan); wall_logic_s = all but physics.
         self.wall_physics_s = 0.0
         self.wall_logic_s = 0.0
+        self.wall_io_s = 0.0
+        self.wall_controllers_s = 0.0
+        self.wall_record_s = 0.0
+        self.wall_hooks_s = 0.0
+        # The physics step, mujoco.mj_step(m, d, nstep=k); replaceable by a wrapper with the same
+        # signature (bench/run.py times raw mj_step on a copy of each state through it).
+        self.step_fn: Callable[..., None] = mujoco.mj_step
 
     @property
     def t(self) -> float:
@@ -88,6 +103,8 @@ class Simulation:
 
     def scan(self) -> None:
         """One PLC scan: inputs, parts, logic, outputs."""
+        clock = time.perf_counter
+        w0 = clock()
         t = self.t
         img, plant = self.image, self.plant
         img.set_time(t)
@@ -95,23 +112,34 @@ class Simulation:
         for io in self.io_blocks:
             io.read(t, img)
         plant.update_parts(t, img, self.scan_s)
+        w1 = clock()
         for block in self.logic:
             block.scan(t, img)
+        w2 = clock()
         plant.apply_outputs(t, img, self.scan_s)
         for io in self.io_blocks:
             io.write(t, img)
         if self._watch_mask is not None:
             self._check_contacts(t)
+        w3 = clock()
+        self.wall_io_s += (w1 - w0) + (w3 - w2)
+        self.wall_controllers_s += w2 - w1
         if self.on_scan is not None:
             self.on_scan(t)
+            self.wall_hooks_s += clock() - w3
 
     def _check_contacts(self, t: float) -> None:
         d = self.plant.d
-        if d.ncon == 0:
+        ncon = d.ncon
+        if ncon == 0:
             return
-        geoms = d.contact.geom[: d.ncon]
-        hit = (self._watch_mask[geoms[:, 0]] != 0) & (self._watch_mask[geoms[:, 1]] != 0)
-        for g1, g2 in geoms[hit != 0]:
+        geoms = d.contact.geom[:ncon]
+        groups = self._watch_mask[geoms]
+        # Only a contact between two different watched groups, one of them the robot, is news.
+        hit = self._robot_pair[groups[:, 0], groups[:, 1]]
+        if not hit.any():
+            return
+        for g1, g2 in geoms[hit]:
             groups = (self._watch_names[int(self._watch_mask[g1])], self._watch_names[int(self._watch_mask[g2])])
             if groups[0] != groups[1] and "robot" in groups:
                 a, b = self.plant.m.geom(int(g1)).name, self.plant.m.geom(int(g2)).name
@@ -122,20 +150,30 @@ class Simulation:
         """Step until simulated time `until_s` (whole ticks)."""
         m, d, plant = self.plant.m, self.plant.d, self.plant
         n_scan, n_path = self.n_scan, self.n_path
-        rec = self.recorder
+        rec, robot, step, clock = self.recorder, self.robot, self.step_fn, time.perf_counter
+        i = self.steps
+        phys = ctrl = record = 0.0
+        w_start = clock()
         while d.time < until_s - 1e-12:
-            i = self.steps
-            w0 = time.perf_counter()
-            if i % n_scan == 0:
+            i_scan, i_path = i % n_scan, i % n_path
+            if i_scan == 0:
                 self.scan()
-            if i % n_path == 0:
-                q_sp = self.robot.servo(d.time, plant.robot_q())
-                plant.set_robot_setpoint(q_sp)
+            if i_path == 0:
+                w0 = clock()
+                plant.set_robot_setpoint(robot.servo(d.time, plant.robot_q()))
+                w1 = clock()
+                ctrl += w1 - w0
                 if rec is not None and rec.due(d.time):
                     rec.frame(d.time, d)
-            k = min(n_scan - i % n_scan, n_path - i % n_path)
-            w1 = time.perf_counter()
-            mujoco.mj_step(m, d, nstep=k)
-            self.wall_physics_s += time.perf_counter() - w1
-            self.wall_logic_s += w1 - w0
-            self.steps += k
+                    record += clock() - w1
+            k = min(n_scan - i_scan, n_path - i_path)
+            w1 = clock()
+            step(m, d, nstep=k)
+            phys += clock() - w1
+            i += k
+            self.steps = i
+        total = clock() - w_start
+        self.wall_physics_s += phys
+        self.wall_logic_s += total - phys
+        self.wall_controllers_s += ctrl
+        self.wall_record_s += record

@@ -8,6 +8,7 @@ finished, scrapped), which a real cell's MES would keep: it reads positions, the
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import mujoco
@@ -29,6 +30,7 @@ SPINDLE_RUNNING_RAD_S = 50.0   # spindle running switch
 EYE_BLOCKED_FRACTION = 0.8     # photo-eye: beam shorter than 80 % of its clear length
 FLOOR_Z_M = 0.30               # a part below this height has fallen to the floor
 INFEED_CLEAR_M = 0.09          # the infeed waits until the last part has moved this far on
+DROP_SETTLE_S = 1.0            # a part dropped in transfer falls this long, then goes out as scrap
 LAMP_RGBA = {0: (0.2, 0.2, 0.2, 1), 1: (0.1, 0.85, 0.1, 1), 2: (1.0, 0.65, 0.0, 1),
              3: (0.9, 0.1, 0.1, 1)}
 
@@ -63,6 +65,9 @@ class Plant:
         self._held: dict[str, Part | None] = {name: None for name in cmap.tools}
         self._swap_until: float | None = None
         self._belt_on = False
+        self.air_lost: set[str] = set()   # tools without air / vacuum (cell.sim.faults)
+        self.belt_jammed = False          # belt surface stands although cv1.run is on
+        self._dropped: dict[int, tuple[float, str]] = {}   # part id -> (time dropped, reason)
         self._eye_clear = -1.0
         self._last_release_body: int | None = None
         self.reset()
@@ -85,10 +90,50 @@ class Plant:
         self._cache_views()
 
     def _cache_views(self) -> None:
-        d, c = self.d, self.cmap
+        """Views and names the per-scan methods use (each MjData attribute access costs 1-2 us)."""
+        m, d, c = self.m, self.d, self.cmap
         self.q = d.qpos[c.robot_qpos]          # fancy index: copy; refreshed by robot_q()
         self.sensordata = d.sensordata
         self.ctrl = d.ctrl
+        self.qvel = d.qvel
+        self.xpos = d.xpos
+        qadr, act = np.asarray(c.robot_qpos), np.asarray(c.robot_act)
+        # Contiguous joint and actuator ranges become slices: views instead of fancy indexing.
+        self._q_view = (d.qpos[int(qadr[0]):int(qadr[-1]) + 1]
+                        if np.array_equal(qadr, np.arange(qadr[0], qadr[0] + len(qadr))) else None)
+        self._ctrl_view = (d.ctrl[int(act[0]):int(act[-1]) + 1]
+                           if np.array_equal(act, np.arange(act[0], act[0] + len(act))) else None)
+        self._clamp_dof = int(m.jnt_dofadr[m.actuator_trnid[c.clamp_act, 0]])
+        self._spindle_hi = float(m.actuator_ctrlrange[c.spindle_act, 1])
+        # Switch thresholds as Python floats: comparing against numpy scalars gives numpy bools,
+        # which the signal image converts one by one.
+        self._door_open_at = float(c.door_range[1]) - LIMIT_TOL_M
+        self._door_closed_at = float(c.door_range[0]) + LIMIT_TOL_M
+        self._clamp_open_at = float(c.clamp_range[0]) + LIMIT_TOL_M
+        self._finger_open_at = {name: float(tool.ctrl_open) - FINGER_OPEN_TOL_M
+                                for name, tool in c.tools.items() if not tool.vacuum}
+        self._lamp_shown: int | None = None
+        r, cv, mc, pal = self.n.robot, self.n.conveyor, self.n.machine, self.n.pallet
+        self._sig = {key: f"{dev}.{key.split('.', 1)[1]}" for key, dev in (
+            ("cv.part_present", cv), ("cv.run", cv), ("mc.door_open", mc), ("mc.door_closed", mc),
+            ("mc.clamp_open", mc), ("mc.clamp_closed", mc), ("mc.part_present", mc),
+            ("mc.spindle_running", mc), ("mc.door_cmd", mc), ("mc.clamp_cmd", mc),
+            ("mc.spindle_cmd", mc), ("mc.lamp", mc), ("pal.present", pal), ("pal.swap", pal))}
+        self._slot_sig = [(f"{pal}.slot{k}", int(adr)) for k, adr in enumerate(c.slot_adr)]
+        self._tool_sig = [(name, tool, f"{r}.{name}.grasp_ok", f"{r}.{name}.open", f"{r}.{name}.close")
+                          for name, tool in c.tools.items()]
+        # Fixture and pallet slots are fixed to the world in every layout (static bodies): their
+        # positions are read once; a moving one would be read every scan.
+        sites = [c.fixture_site, *np.asarray(c.slot_sites).tolist()]
+        self._sites_static = all(m.body_weldid[m.site_bodyid[int(i)]] == 0 for i in sites)
+        self._site_cache = self._site_positions()
+
+    def _site_positions(self) -> tuple[tuple[float, float, float], list[tuple[float, float]]]:
+        """(fixture x, y, z) and the slots' (x, y), m."""
+        d, c = self.d, self.cmap
+        fx, fy, fz = d.site_xpos[c.fixture_site].tolist()
+        slots = [(x, y) for x, y, _ in d.site_xpos[c.slot_sites].tolist()]
+        return (fx, fy, fz), slots
 
     def _park(self, i: int) -> None:
         adr, dof = self.cmap.part_qpos[i], self.cmap.part_dof[i]
@@ -124,60 +169,68 @@ class Plant:
 
     # ------------------------------------------------------------------ scan
     def robot_q(self) -> np.ndarray:
-        """Measured joint positions of the robot."""
+        """Measured joint positions of the robot (a copy)."""
+        if self._q_view is not None:
+            return self._q_view.copy()
         return self.d.qpos[self.cmap.robot_qpos]
 
     def set_robot_setpoint(self, q_sp: np.ndarray) -> None:
         """Servo setpoints of the robot's position actuators."""
-        self.d.ctrl[self.cmap.robot_act] = q_sp
+        if self._ctrl_view is not None:
+            self._ctrl_view[:] = q_sp
+        else:
+            self.d.ctrl[self.cmap.robot_act] = q_sp
 
     def read_inputs(self, img) -> None:
         """Sample every sensor into the input image."""
-        s, c = self.d.sensordata, self.cmap
-        r, cv, mc, pal = self.n.robot, self.n.conveyor, self.n.machine, self.n.pallet
+        s, c, k = self.sensordata.tolist(), self.cmap, self._sig
         eye = s[c.eye_adr]
         if self._eye_clear > 0:
-            img[f"{cv}.part_present"] = bool(0.0 <= eye < EYE_BLOCKED_FRACTION * self._eye_clear)
+            img[k["cv.part_present"]] = 0.0 <= eye < EYE_BLOCKED_FRACTION * self._eye_clear
         else:
-            img[f"{cv}.part_present"] = bool(eye >= 0.0)
+            img[k["cv.part_present"]] = eye >= 0.0
         door = s[c.door_pos_adr]
-        img[f"{mc}.door_open"] = bool(door >= c.door_range[1] - LIMIT_TOL_M)
-        img[f"{mc}.door_closed"] = bool(door <= c.door_range[0] + LIMIT_TOL_M)
+        img[k["mc.door_open"]] = door >= self._door_open_at
+        img[k["mc.door_closed"]] = door <= self._door_closed_at
         clamp = s[c.clamp_pos_adr]
-        img[f"{mc}.clamp_open"] = bool(clamp <= c.clamp_range[0] + LIMIT_TOL_M)
-        img[f"{mc}.clamp_closed"] = bool(self._clamp_closed(clamp))
-        img[f"{mc}.part_present"] = bool(s[c.fixture_touch_adr] > PRESENCE_FRACTION * self._weight_n)
-        img[f"{mc}.spindle_running"] = bool(abs(s[c.spindle_vel_adr]) > SPINDLE_RUNNING_RAD_S)
-        img[f"{pal}.present"] = self._swap_until is None
-        for k, adr in enumerate(c.slot_adr):
-            img[f"{pal}.slot{k}"] = bool(s[adr] > PRESENCE_FRACTION * self._weight_n)
-        for name, tool in c.tools.items():
-            img[f"{r}.{name}.grasp_ok"] = self._held[name] is not None
+        img[k["mc.clamp_open"]] = clamp <= self._clamp_open_at
+        img[k["mc.clamp_closed"]] = bool(self._clamp_closed(clamp))
+        present = PRESENCE_FRACTION * self._weight_n
+        img[k["mc.part_present"]] = s[c.fixture_touch_adr] > present
+        img[k["mc.spindle_running"]] = abs(s[c.spindle_vel_adr]) > SPINDLE_RUNNING_RAD_S
+        img[k["pal.present"]] = self._swap_until is None
+        for name, adr in self._slot_sig:
+            img[name] = s[adr] > present
+        ctrl = self.ctrl
+        for name, tool, grasp_sig, open_sig, _ in self._tool_sig:
+            img[grasp_sig] = self._held[name] is not None
             if tool.vacuum:
-                img[f"{r}.{name}.open"] = self.d.ctrl[tool.actuator] <= tool.ctrl_open + 1e-9
+                img[open_sig] = bool(ctrl[tool.actuator] <= tool.ctrl_open + 1e-9)
             else:
-                img[f"{r}.{name}.open"] = bool(s[tool.position_adr] >= tool.ctrl_open - FINGER_OPEN_TOL_M)
+                img[open_sig] = s[tool.position_adr] >= self._finger_open_at[name]
 
     def _clamp_closed(self, clamp: float) -> bool:
         """The clamp switch: the jaw has travelled to the part (or its closed end) and stopped."""
         c = self.cmap
-        jaw_vel = abs(self.d.qvel[self.m.jnt_dofadr[self.m.actuator_trnid[c.clamp_act, 0]]])
-        commanded = self.d.ctrl[c.clamp_act] > c.clamp_range[0] + LIMIT_TOL_M
-        return commanded and clamp > c.clamp_range[0] + LIMIT_TOL_M and jaw_vel < 1e-3
+        jaw_vel = abs(float(self.qvel[self._clamp_dof]))
+        commanded = float(self.ctrl[c.clamp_act]) > self._clamp_open_at
+        return commanded and clamp > self._clamp_open_at and jaw_vel < 1e-3
 
     def apply_outputs(self, t: float, img, scan_s: float) -> None:
         """Apply the output image to the actuators, belt, lamp, grasp welds and pallet."""
-        c, d = self.cmap, self.d
-        r, cv, mc, pal = self.n.robot, self.n.conveyor, self.n.machine, self.n.pallet
-        self._set_belt(bool(img[f"{cv}.run"]))
-        d.ctrl[c.door_act] = c.door_range[1] if img[f"{mc}.door_cmd"] else c.door_range[0]
-        d.ctrl[c.clamp_act] = c.clamp_range[1] if img[f"{mc}.clamp_cmd"] else c.clamp_range[0]
-        spindle_hi = self.m.actuator_ctrlrange[c.spindle_act, 1]
-        d.ctrl[c.spindle_act] = spindle_hi if img[f"{mc}.spindle_cmd"] else 0.0
-        self.m.geom_rgba[c.lamp_geom] = LAMP_RGBA.get(int(img[f"{mc}.lamp"]), LAMP_RGBA[0])
-        for name, tool in c.tools.items():
-            self._drive_tool(t, name, bool(img[f"{r}.{name}.close"]), scan_s)
-        if img[f"{pal}.swap"] and self._swap_until is None and self._pallet_full():
+        c, ctrl, k = self.cmap, self.ctrl, self._sig
+        pal = self.n.pallet
+        self._set_belt(bool(img[k["cv.run"]]))
+        ctrl[c.door_act] = c.door_range[1] if img[k["mc.door_cmd"]] else c.door_range[0]
+        ctrl[c.clamp_act] = c.clamp_range[1] if img[k["mc.clamp_cmd"]] else c.clamp_range[0]
+        ctrl[c.spindle_act] = self._spindle_hi if img[k["mc.spindle_cmd"]] else 0.0
+        lamp = int(img[k["mc.lamp"]])
+        if lamp != self._lamp_shown:   # the colour is model data: write it when it changes
+            self.m.geom_rgba[c.lamp_geom] = LAMP_RGBA.get(lamp, LAMP_RGBA[0])
+            self._lamp_shown = lamp
+        for name, _, _, _, close_sig in self._tool_sig:
+            self._drive_tool(t, name, bool(img[close_sig]), scan_s)
+        if img[k["pal.swap"]] and self._swap_until is None and self._pallet_full():
             self._swap_until = t + self.sc.pallet.swap_time_s
             self.log(t, "INFO", "pallet_swap", f"{pal} full: swapping ({self.sc.pallet.swap_time_s:g} s)")
 
@@ -185,9 +238,26 @@ class Plant:
         return len(self._on_pallet()) >= len(self.cmap.slot_adr)
 
     def _on_pallet(self) -> list[Part]:
-        return [p for p in self.ledger.parts if p.where.startswith("pallet:") and p.state == FINISHED]
+        return [p for p in self._live() if p.where.startswith("pallet:") and p.state == FINISHED]
+
+    def _live(self):
+        """Released parts still in the cell, in release order (the ledger's `by_body`: a swapped
+        out or scrapped part is retired from it), so per-scan work does not grow over a shift."""
+        return self.ledger.by_body.values()
+
+    def set_air(self, tool: str, ok: bool) -> None:
+        """Air (or vacuum) of gripper `tool` on or lost; lost: no grip force (cell.sim.faults)."""
+        if ok:
+            self.air_lost.discard(tool)
+        else:
+            self.air_lost.add(tool)
+
+    def set_belt_jam(self, jammed: bool) -> None:
+        """A jammed belt moves no part while `run` is on (cell.sim.faults)."""
+        self.belt_jammed = jammed
 
     def _set_belt(self, run: bool) -> None:
+        run = run and not self.belt_jammed
         if run == self._belt_on:
             return
         self._belt_on = run
@@ -195,7 +265,7 @@ class Plant:
         speed = self.sc.conveyor.speed_mps if run else 0.0
         self.m.geom_surfacevel[c.belt_geom, :3] = (speed, 0.0, 0.0)
         if run:   # a sleeping part is not driven by a restarted belt: wake those on the belt
-            for part in self.ledger.parts:
+            for part in self._live():
                 if part.where == "conveyor":
                     dof = c.part_dof[part.body]
                     v = self.d.qvel[dof:dof + 6]
@@ -206,21 +276,36 @@ class Plant:
         tool = self.cmap.tools[name]
         ramp_step = scan_s / max(self.sc.gripper.close_time_s, 1e-6)
         x = self._tool_ramp[name]
-        x = min(1.0, x + ramp_step) if close else 0.0   # opening is not ramped: a valve
+        grip = close and name not in self.air_lost   # air loss: no grip force, whatever the valve
+        x = min(1.0, x + ramp_step) if grip else 0.0   # opening is not ramped: a valve
         self._tool_ramp[name] = x
-        self.d.ctrl[tool.actuator] = tool.ctrl_open + x * (tool.ctrl_closed - tool.ctrl_open)
-        if close and self._held[name] is None:
+        self.ctrl[tool.actuator] = tool.ctrl_open + x * (tool.ctrl_closed - tool.ctrl_open)
+        if grip and self._held[name] is None:
             part = self._sensed_part(tool)
             if part is not None:
                 self._weld(tool, part)
                 self._held[name] = part
                 part.where = f"robot:{name}"
                 part.state = IN_PROCESS
-        elif not close and self._held[name] is not None:
+        elif not grip and self._held[name] is not None:
             part = self._held[name]
             self.d.eq_active[tool.welds[part.body]] = 0
             self._held[name] = None
             part.where = "released"
+            if close:   # lost, not released: physics drops it; it goes out as scrap
+                part.where = "dropped"
+                self._dropped[part.id] = (t, f"dropped in transfer: {self.n.robot}.{name} lost "
+                                             "its grip (air loss)")
+                self.log(t, "WARN", "part_dropped", f"part {part.id} lost by {self.n.robot}.{name}")
+
+    def _settle_drops(self, t: float) -> None:
+        """Scrap each dropped part once it has fallen `DROP_SETTLE_S` (or reached the floor)."""
+        for pid, (t_drop, reason) in list(self._dropped.items()):
+            part = self.ledger.parts[pid]
+            z = float(self.xpos[self.cmap.part_bodies[part.body], 2])
+            if t - t_drop >= DROP_SETTLE_S or z < FLOOR_Z_M:
+                del self._dropped[pid]
+                self.scrap(t, part, reason)
 
     def _sensed_part(self, tool) -> Part | None:
         """The part touching the gripper's pads (all pads for fingers), if pressed hard enough."""
@@ -263,6 +348,8 @@ class Plant:
     def update_parts(self, t: float, img, scan_s: float) -> None:
         """Arrivals, machining, where each part is, completions, drops, pallet swap."""
         self._arrivals(t)
+        if self._dropped:
+            self._settle_drops(t)
         self._locate(t, img, scan_s)
         if self._swap_until is not None and t >= self._swap_until:
             for part in self._on_pallet():
@@ -275,7 +362,7 @@ class Plant:
     def _arrivals(self, t: float) -> None:
         if self.arrivals.next_s > t:
             return
-        on_belt = [p for p in self.ledger.parts if p.where == "conveyor"]
+        on_belt = [p for p in self._live() if p.where == "conveyor"]
         if len(on_belt) >= self.sc.arrivals.max_queue or not self._infeed_clear():
             return
         part = self.ledger.release(t)
@@ -305,19 +392,20 @@ class Plant:
         return float(np.linalg.norm(pos - self.d.site_xpos[self.cmap.infeed_site])) > INFEED_CLEAR_M
 
     def _locate(self, t: float, img, scan_s: float) -> None:
-        c, d = self.cmap, self.d
-        fixture = d.site_xpos[c.fixture_site]
-        slots = d.site_xpos[c.slot_sites]
-        for part in list(self.ledger.parts):
-            if part.state in (SCRAPPED,) or part.where in ("out",) or part.where.startswith("robot"):
+        c, xpos = self.cmap, self.xpos
+        (fx, fy, fz), slots = self._site_cache if self._sites_static else self._site_positions()
+        half_z = float(self.half[2])
+        for part in list(self._live()):
+            where = part.where
+            if part.state == SCRAPPED or where in ("out", "dropped") or where.startswith("robot"):
                 continue
-            pos = d.xpos[c.part_bodies[part.body]]
-            if pos[2] < FLOOR_Z_M:
+            px, py, pz = xpos[c.part_bodies[part.body]].tolist()
+            if pz < FLOOR_Z_M:
                 self.scrap(t, part, "dropped: fell to the floor")
                 continue
-            if part.where == "conveyor":
+            if where == "conveyor":
                 continue
-            if np.linalg.norm(pos[:2] - fixture[:2]) < 0.03 and abs(pos[2] - fixture[2] - self.half[2]) < 0.02:
+            if math.hypot(px - fx, py - fy) < 0.03 and abs(pz - fz - half_z) < 0.02:
                 part.where = "fixture"
                 part.state = IN_PROCESS
                 if img[f"{self.n.machine}.spindle_running"] and img[f"{self.n.machine}.clamp_closed"]:
@@ -327,9 +415,14 @@ class Plant:
                         self.m.geom_rgba[c.part_geoms[part.body]] = FINISHED_RGBA
                         self.log(t, "INFO", "part_machined", f"part {part.id} machined")
                 continue
-            dist = np.linalg.norm(slots[:, :2] - pos[:2], axis=1)
-            k = int(np.argmin(dist))
-            if dist[k] < 0.03 and part.where == "released":
+            if where != "released" or not slots:   # only a released part lands on a slot
+                continue
+            k, best = 0, math.inf
+            for i, (sx, sy) in enumerate(slots):
+                dist = math.hypot(sx - px, sy - py)
+                if dist < best:
+                    k, best = i, dist
+            if best < 0.03:
                 part.where = f"pallet:{k}"
                 if part.machined:
                     part.state = FINISHED

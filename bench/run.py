@@ -1,0 +1,201 @@
+"""Simulation speed of the cell: real-time factor, where the wall time goes, scaling (issue 6).
+
+    /tmp/venv/bin/python bench/run.py [--slice-s 600] [--shift] [--replay-s 120]
+                                      [--parts 10 50 200] [--sweep-s 60] [--json PATH]
+
+For the default scenario and the double-gripper one, in one process:
+- the real-time factor over a slice of simulated time (default 600 s), extrapolated to an 8-hour
+  shift (28,800 s); `--shift` simulates the whole shift instead;
+- the wall-time split of that run between physics (mj_step), controllers (logic blocks and the
+  robot servo), signal exchange (plant inputs/outputs, part accounting, io blocks, contact watch),
+  recording and the loop itself;
+- the ratio of the full loop to raw mj_step on the same model with the same state: a second run
+  (replay) copies the state before every physics call into a shadow MjData (untimed) and times
+  mj_step on the copy; the real run then steps the original, so the timed steps start from exactly
+  the loop's states and controls;
+- the cost as the work grows: the layout has one machine, so 1/2/4 machines cannot be measured
+  (said so in the output); instead 10, 50 and 200 parts in the system (a part pool of that size,
+  arrivals every 2 s and a belt queue of that size: the belt fills up to what it holds, the rest
+  waits in the store asleep);
+- sweep scaling: the same set of short runs (different seeds) with 1 and 2 worker processes.
+Prints a rich table and writes bench/results/run.json. Nothing here asserts on wall time.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import multiprocessing as mp
+import os
+import platform
+import time
+from pathlib import Path
+from typing import Any
+
+import mujoco
+
+from cell.runner import build_cell, scenario_with
+from cell.scenario import load
+
+ROOT = Path(__file__).resolve().parents[1]
+SHIFT_S = 28_800.0                     # an 8-hour shift, s (issue 6)
+SCENARIOS = ("robot_centred", "robot_centred_double")
+SWEEP_ARRIVAL_PERIOD_S = 2.0           # faster than any cycle: the belt queue fills
+TARGET_RTF = 480.0                     # issue 6: a shift in at most 60 s
+TARGET_OVERHEAD = 0.15                 # issue 6: loop at most 15 % over raw mj_step
+TARGET_SCALING = 1.9                   # issue 6: 1 -> 2 workers
+
+
+def _run(name: str, sim_s: float, seed: int = 1, **changes: Any) -> dict[str, Any]:
+    """Build and run `name` for sim_s; wall-time split and step statistics."""
+    sc = scenario_with(load(name), 0, sim_s, seed)
+    if changes:
+        sc = dataclasses.replace(sc, arrivals=dataclasses.replace(sc.arrivals, **changes))
+    t0 = time.perf_counter()
+    cell = build_cell(sc)
+    build_s = time.perf_counter() - t0
+    sim, d = cell.sim, cell.plant.d
+    awake, ncon, scans = [0], [0], [0]
+
+    def count(t: float) -> None:
+        awake[0] += d.ntree_awake
+        ncon[0] += d.ncon
+        scans[0] += 1
+
+    sim.on_scan = count
+    w0, c0 = time.perf_counter(), time.process_time()
+    sim.advance(sim_s)
+    wall, cpu = time.perf_counter() - w0, time.process_time() - c0
+    hooks = sim.wall_hooks_s
+    loop = wall - sim.wall_physics_s - sim.wall_io_s - sim.wall_controllers_s - sim.wall_record_s - hooks
+    counts = cell.plant.ledger.counts()
+    return {"scenario": name, "sim_s": sim.t, "wall_s": wall - hooks, "build_s": build_s,
+            "rtf": sim.t / (wall - hooks), "cpu_s": cpu, "rtf_cpu": sim.t / max(cpu, 1e-9),
+            "steps": sim.steps, "dt_s": cell.plant.m.opt.timestep,
+            "split_s": {"physics": sim.wall_physics_s, "controllers": sim.wall_controllers_s,
+                        "signals": sim.wall_io_s, "recording": sim.wall_record_s, "loop": loop},
+            "us_per_step_physics": sim.wall_physics_s / max(sim.steps, 1) * 1e6,
+            "us_per_scan_logic": (wall - hooks - sim.wall_physics_s) / max(scans[0], 1) * 1e6,
+            "mean_awake_trees": awake[0] / max(scans[0], 1), "ntree": cell.plant.m.ntree,
+            "mean_contacts": ncon[0] / max(scans[0], 1), "parts_completed": counts["parts_completed"],
+            "parts_released": counts["parts_released"], "pool": len(cell.cmap.part_bodies),
+            "events": len(cell.events)}
+
+
+def _replay(name: str, sim_s: float) -> dict[str, Any]:
+    """Raw mj_step on a copy of each state the loop steps from (see the module docstring)."""
+    sc = scenario_with(load(name), 0, sim_s, 1)
+    cell = build_cell(sc)
+    m, sim = cell.plant.m, cell.sim
+    shadow = mujoco.MjData(m)
+    raw = [0.0]
+    clock = time.perf_counter
+
+    def step(model: mujoco.MjModel, data: mujoco.MjData, nstep: int = 1) -> None:
+        mujoco.mj_copyData(shadow, model, data)
+        w = clock()
+        mujoco.mj_step(model, shadow, nstep=nstep)
+        raw[0] += clock() - w
+        mujoco.mj_step(model, data, nstep=nstep)
+
+    sim.step_fn = step
+    sim.advance(sim_s)
+    same = bool((shadow.qpos == cell.plant.d.qpos).all())
+    return {"sim_s": sim.t, "raw_mj_step_s": raw[0], "steps": sim.steps,
+            "raw_us_per_step": raw[0] / max(sim.steps, 1) * 1e6, "last_state_identical": same}
+
+
+def _sweep_task(seed: int, sim_s: float) -> float:
+    w = time.perf_counter()
+    _run("robot_centred", sim_s, seed=seed)
+    return time.perf_counter() - w
+
+
+def _sweep(workers: int, seeds: list[int], sim_s: float) -> float:
+    """Wall time of all runs with `workers` processes."""
+    w = time.perf_counter()
+    with mp.get_context("fork").Pool(workers) as pool:
+        pool.starmap(_sweep_task, [(s, sim_s) for s in seeds])
+    return time.perf_counter() - w
+
+
+def _table(results: dict[str, Any]) -> None:
+    from rich.console import Console
+    from rich.table import Table
+    con = Console(width=150)
+    t = Table(title=f"workcell speed ({results['machine']['cpus']} cpus, slice {results['slice_s']:g} s)")
+    for col in ("scenario", "RTF", "RTF cpu", "shift wall s", "physics", "controllers", "signals",
+                "recording", "loop", "us/step phys", "loop/raw mj_step", "awake trees", "contacts"):
+        t.add_column(col, justify="right")
+    for r in results["runs"]:
+        sp = r["split_s"]
+        tot = r["wall_s"]
+        pct = {k: f"{100 * v / tot:.0f} %" for k, v in sp.items()}
+        ratio = r.get("loop_over_raw")
+        t.add_row(r["scenario"], f"{r['rtf']:.1f}", f"{r['rtf_cpu']:.1f}", f"{SHIFT_S / r['rtf']:.0f}", pct["physics"],
+                  pct["controllers"], pct["signals"], pct["recording"], pct["loop"],
+                  f"{r['us_per_step_physics']:.1f}", f"{ratio:.2f}" if ratio else "-",
+                  f"{r['mean_awake_trees']:.1f}/{r['ntree']}", f"{r['mean_contacts']:.1f}")
+    con.print(t)
+    s = Table(title="cost as the work grows (parts in the system)")
+    for col in ("parts (pool)", "released", "RTF", "us/step phys", "us/scan logic", "awake trees", "contacts"):
+        s.add_column(col, justify="right")
+    for r in results["parts_sweep"]:
+        s.add_row(f"{r['parts']} ({r['pool']})", str(r["parts_released"]), f"{r['rtf']:.1f}",
+                  f"{r['us_per_step_physics']:.1f}", f"{r['us_per_scan_logic']:.0f}",
+                  f"{r['mean_awake_trees']:.1f}/{r['ntree']}", f"{r['mean_contacts']:.1f}")
+    con.print(s)
+    con.print(results["machines_note"])
+    sc = results["scaling"]
+    con.print(f"sweep of {sc['runs']} runs x {sc['sim_s']:g} s: 1 worker {sc['wall_1_s']:.1f} s, "
+              f"2 workers {sc['wall_2_s']:.1f} s: {sc['speedup']:.2f}x "
+              f"(load average at start {sc['loadavg']:.2f})")
+
+
+def main(argv: list[str] | None = None) -> dict[str, Any]:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--slice-s", type=float, default=600.0, help="simulated seconds per scenario")
+    ap.add_argument("--shift", action="store_true", help="simulate the whole 8-hour shift")
+    ap.add_argument("--replay-s", type=float, default=120.0, help="slice of the raw mj_step replay")
+    ap.add_argument("--parts", type=int, nargs="*", default=[10, 50, 200])
+    ap.add_argument("--sweep-s", type=float, default=60.0, help="simulated seconds per sweep run")
+    ap.add_argument("--sweep-runs", type=int, default=4)
+    ap.add_argument("--json", type=Path, default=ROOT / "bench" / "results" / "run.json")
+    args = ap.parse_args(argv)
+    slice_s = SHIFT_S if args.shift else args.slice_s
+    results: dict[str, Any] = {
+        "machine": {"cpus": os.cpu_count(), "python": platform.python_version(),
+                    "mujoco": mujoco.__version__, "platform": platform.platform()},
+        "slice_s": slice_s, "extrapolated": not args.shift,
+        "targets": {"rtf": TARGET_RTF, "loop_overhead": TARGET_OVERHEAD, "scaling": TARGET_SCALING},
+        "runs": [], "parts_sweep": []}
+    for name in SCENARIOS:
+        r = _run(name, slice_s)
+        rep = _replay(name, min(args.replay_s, slice_s))
+        loop_s_per_sim_s = r["wall_s"] / r["sim_s"]
+        r["replay"] = rep
+        r["loop_over_raw"] = loop_s_per_sim_s / (rep["raw_mj_step_s"] / rep["sim_s"])
+        r["shift_wall_s"] = SHIFT_S / r["rtf"]
+        results["runs"].append(r)
+    for n in args.parts:
+        r = _run("robot_centred", min(args.sweep_s * 2, slice_s), max_queue=n,
+                 kind="periodic", period_s=SWEEP_ARRIVAL_PERIOD_S)
+        r["parts"] = n
+        results["parts_sweep"].append(r)
+    results["machines_note"] = ("1, 2, 4 machines: not measured: the layouts have one machining "
+                                "centre (cell.layout); the part sweep above grows the work instead.")
+    seeds = list(range(1, args.sweep_runs + 1))
+    load_avg = os.getloadavg()[0]   # other processes on the machine share the cores
+    w1 = _sweep(1, seeds, args.sweep_s)
+    w2 = _sweep(2, seeds, args.sweep_s)
+    results["scaling"] = {"runs": len(seeds), "sim_s": args.sweep_s, "wall_1_s": w1, "wall_2_s": w2,
+                          "speedup": w1 / w2, "loadavg": load_avg}
+    _table(results)
+    args.json.parent.mkdir(parents=True, exist_ok=True)
+    args.json.write_text(json.dumps(results, indent=2))
+    return results
+
+
+if __name__ == "__main__":
+    main()
