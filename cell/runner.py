@@ -94,7 +94,11 @@ def build_cell(scenario: Scenario, recorder=None) -> Cell:
                           conveyor=scenario.conveyor.name, pallet=scenario.pallet.name,
                           variant=variant, n_slots=len(cmap.slot_sites), name=scenario.name,
                           faults=FaultConfig(grasp_retries=scenario.gripper.grasp_retries,
-                                             machining_time_s=scenario.machine.machining_time_s))
+                                             machining_time_s=scenario.machine.machining_time_s,
+                                             grasp_timeout_s=scenario.faults.grasp_timeout_s,
+                                             auto_recover_s=scenario.faults.auto_recover_s,
+                                             debounce_s=scenario.faults.debounce_s,
+                                             timeouts_s=dict(scenario.faults.interlock_timeouts_s)))
     machine_cfg = MachineConfig(name=scenario.machine.name,
                                 machining_time_s=scenario.machine.machining_time_s,
                                 robot_zones=(f"{rs.name}.in_zone.{scenario.machine.name}",))

@@ -129,9 +129,6 @@ def _on_intervals(changes: list[tuple[float, bool]], t_end: float) -> list[tuple
     return out
 
 
-@pytest.mark.xfail(strict=True, reason="pallet slot touch sensors never read a part: the slot "
-                   "site (0.8 x the part's half size) excludes the corner contacts of a box, and a "
-                   "sleeping part has no contacts (cell/build/assemble.py, cell/sim/plant.py)")
 def test_every_completed_part_was_sensed_on_its_own_pallet_slot(single: Run) -> None:
     """Each completion lies in an on-interval of its slot's touch sensor, and each on-interval
     holds exactly one completion: one part per deposit location, no part lost from a slot."""

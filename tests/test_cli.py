@@ -106,19 +106,13 @@ def test_bad_scenario_is_one_line_and_exit_2(case: str, edit: tuple[str, str],
         assert word in line
 
 
-KNOWN_GAPS = [
-    pytest.param(b"\xd0\xcf\x11\xe0 not text", ("not", "text"), id="binary file",
-                 marks=pytest.mark.xfail(strict=True, raises=UnicodeDecodeError,
-                                         reason="cell/scenario/loader.py reads with read_text() "
-                                                "and catches only OSError and TOMLDecodeError")),
-    pytest.param(b"[part]\nsize_m = [0.05]\n", ("part.size_m",), id="part size of one value",
-                 marks=pytest.mark.xfail(strict=True, raises=IndexError,
-                                         reason="part.size_m has no length check (box 3, "
-                                                "cylinder 2); part_half_extents indexes it")),
+BAD_CONTENT = [
+    pytest.param(b"\xd0\xcf\x11\xe0 not text", ("not", "text"), id="binary file"),
+    pytest.param(b"[part]\nsize_m = [0.05]\n", ("part.size_m",), id="part size of one value"),
 ]
 
 
-@pytest.mark.parametrize("content,words", KNOWN_GAPS)
+@pytest.mark.parametrize("content,words", BAD_CONTENT)
 def test_bad_file_content_is_one_line_and_exit_2(content: bytes, words: tuple[str, ...],
                                                  tmp_path: Path,
                                                  capsys: pytest.CaptureFixture[str]) -> None:

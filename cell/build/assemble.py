@@ -25,7 +25,7 @@ MODELS_DIR = Path(__file__).resolve().parents[2] / "models"
 PEDESTAL_HALF_XY_M = 0.16        # robot pedestal footprint, chosen: wider than the arm6 base
 PARK_ORIGIN_XY_M = (-2.5, 2.5)   # the parts store, outside every layout's reach
 PARK_PITCH_M = 0.12
-SLOT_SENSOR_THICKNESS_M = 0.004  # touch-sensor volume just above the pallet board
+SLOT_SENSOR_THICKNESS_M = 0.002  # slot marker: a thin box on the pallet board
 WELD_SOLREF = (0.006, 1.0)       # MUJOCO-NOTES: 0.004-0.01 holds a part to < 0.6 mm at 3 m/s
 
 
@@ -147,12 +147,11 @@ def _add_pallet(spec: mujoco.MjSpec, scenario: Scenario) -> None:
         raise ModelError("models/pallet/pallet.xml: no body 'board' to carry the slot sensors")
     half = part_half_extents(scenario)
     for k, (x, y) in enumerate(slot_offsets(scenario)):
-        site = body.add_site(name=f"{pal.name}/slot{k}", type=mujoco.mjtGeom.mjGEOM_BOX,
-                             pos=[x, y, 0.0],
-                             size=[half[0] * 0.8, half[1] * 0.8, SLOT_SENSOR_THICKNESS_M],
-                             rgba=[0.2, 0.8, 0.2, 0.3], group=4)
-        spec.add_sensor(name=f"{pal.name}/slot{k}", type=mujoco.mjtSensor.mjSENS_TOUCH,
-                        objtype=mujoco.mjtObj.mjOBJ_SITE, objname=site.name)
+        # The site marks the deposit location; the plant casts its presence beam up through it
+        # (cell/sim/slot_eyes.py).
+        body.add_site(name=f"{pal.name}/slot{k}", type=mujoco.mjtGeom.mjGEOM_BOX, pos=[x, y, 0.0],
+                      size=[half[0], half[1], SLOT_SENSOR_THICKNESS_M],
+                      rgba=[0.2, 0.8, 0.2, 0.3], group=4)
 
 
 def slot_offsets(scenario: Scenario) -> list[tuple[float, float]]:

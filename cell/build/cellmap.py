@@ -62,7 +62,6 @@ class CellMap:
     approach_site: int
     lamp_geom: int
     slot_sites: np.ndarray
-    slot_adr: np.ndarray
     part_bodies: np.ndarray
     part_geoms: np.ndarray
     part_qpos: np.ndarray
@@ -187,7 +186,6 @@ def map_cell(model: mujoco.MjModel, scenario: Scenario) -> CellMap:
         approach_site=_id(model, S, f"{mc}/approach"),
         lamp_geom=_id(model, G, f"{mc}/lamp"),
         slot_sites=np.array([_id(model, S, f"{pal}/slot{k}") for k in range(slots)]),
-        slot_adr=np.array([_sensor_adr(model, f"{pal}/slot{k}") for k in range(slots)]),
         part_bodies=part_bodies,
         part_geoms=np.array([_id(model, G, f"part{i}") for i in range(n_parts)]),
         part_qpos=model.jnt_qposadr[part_joints].copy(),

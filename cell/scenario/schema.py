@@ -106,6 +106,17 @@ class PalletSpec:
 
 
 @dataclass(frozen=True)
+class FaultsSpec:
+    """`[faults]`: how the cell controller detects faults and recovers from them."""
+    grasp_timeout_s: float = spec(1.0, lo=0.05, hi=60.0, doc="close -> grasp sensed, else retry")
+    auto_recover_s: float = spec(5.0, lo=0.0, hi=3600.0,
+                                 doc="recovery delay after a dropped part when there is no reset")
+    debounce_s: float = spec(0.2, lo=0.0, hi=10.0, doc="plausibility checks hold this long")
+    interlock_timeouts_s: dict[str, float] = spec(
+        factory=dict, doc="per-interlock wait timeouts (s), e.g. raw_part_present = 60")
+
+
+@dataclass(frozen=True)
 class Scenario:
     """A whole cell: what is in it, where, and how it is run."""
     name: str = spec("cell")
@@ -121,4 +132,5 @@ class Scenario:
     pallet: PalletSpec = spec(factory=PalletSpec)
     safety: SafetySpec = spec(factory=SafetySpec)
     events: tuple[EventSpec, ...] = spec((), doc="[[events]]: operator, e-stop, reset, faults")
+    faults: FaultsSpec = spec(factory=FaultsSpec)
     source: str = spec("", doc="the file it was loaded from (set by the loader)")

@@ -18,6 +18,7 @@ from cell.build.assemble import (FINISHED_RGBA, RAW_RGBA, SCRAP_RGBA, park_posit
                                  part_half_extents)
 from cell.build.cellmap import CellMap
 from cell.scenario import Scenario
+from cell.sim.slot_eyes import SlotEyes
 from cell.sim.parts import FINISHED, IN_PROCESS, SCRAPPED, ArrivalSchedule, Ledger, Part
 
 GRAVITY_MPS2 = 9.81
@@ -119,7 +120,8 @@ class Plant:
             ("mc.clamp_open", mc), ("mc.clamp_closed", mc), ("mc.part_present", mc),
             ("mc.spindle_running", mc), ("mc.door_cmd", mc), ("mc.clamp_cmd", mc),
             ("mc.spindle_cmd", mc), ("mc.lamp", mc), ("pal.present", pal), ("pal.swap", pal))}
-        self._slot_sig = [(f"{pal}.slot{k}", int(adr)) for k, adr in enumerate(c.slot_adr)]
+        self._slot_sig = [f"{pal}.slot{k}" for k in range(len(c.slot_sites))]
+        self._slot_eyes = SlotEyes(m, d, c.slot_sites)
         self._tool_sig = [(name, tool, f"{r}.{name}.grasp_ok", f"{r}.{name}.open", f"{r}.{name}.close")
                           for name, tool in c.tools.items()]
         # Fixture and pallet slots are fixed to the world in every layout (static bodies): their
@@ -154,7 +156,7 @@ class Plant:
               (f"{mc}.spindle_running", "spindle speed switch"),
               (f"{pal}.present", "a pallet is in place")]
         di += [(f"{pal}.slot{k}", f"part present in pallet slot {k}")
-               for k in range(len(self.cmap.slot_adr))]
+               for k in range(len(self.cmap.slot_sites))]
         for tool in self.cmap.tools:
             di += [(f"{r}.{tool}.grasp_ok", "grasp sensed"), (f"{r}.{tool}.open", "gripper open")]
         for name, doc in di:
@@ -199,8 +201,8 @@ class Plant:
         img[k["mc.part_present"]] = s[c.fixture_touch_adr] > present
         img[k["mc.spindle_running"]] = abs(s[c.spindle_vel_adr]) > SPINDLE_RUNNING_RAD_S
         img[k["pal.present"]] = self._swap_until is None
-        for name, adr in self._slot_sig:
-            img[name] = s[adr] > present
+        for name, seen in zip(self._slot_sig, self._slot_eyes.read()):
+            img[name] = seen
         ctrl = self.ctrl
         for name, tool, grasp_sig, open_sig, _ in self._tool_sig:
             img[grasp_sig] = self._held[name] is not None
@@ -235,7 +237,7 @@ class Plant:
             self.log(t, "INFO", "pallet_swap", f"{pal} full: swapping ({self.sc.pallet.swap_time_s:g} s)")
 
     def _pallet_full(self) -> bool:
-        return len(self._on_pallet()) >= len(self.cmap.slot_adr)
+        return len(self._on_pallet()) >= len(self.cmap.slot_sites)
 
     def _on_pallet(self) -> list[Part]:
         return [p for p in self._live() if p.where.startswith("pallet:") and p.state == FINISHED]
