@@ -29,6 +29,8 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--seed", type=int, help="random seed (arrivals, events)")
     run.add_argument("--json", metavar="PATH|-", help="write the report as JSON ('-' for stdout)")
     run.add_argument("--rrd", metavar="PATH", help="write a Rerun recording of the run")
+    run.add_argument("--rrd-rate", type=float, default=30.0, metavar="HZ",
+                     help="frames per simulated second in the recording (default 30)")
     run.add_argument("--timeline", metavar="PNG", help="draw the cell's Gantt timeline to a PNG")
     run.add_argument("--quiet", action="store_true", help="no progress bar")
 
@@ -100,6 +102,8 @@ def _check_run_flags(args: argparse.Namespace) -> None:
         if value is not None and not lo <= value <= hi:
             raise ScenarioError(f"{flag}: expected a value in [{lo}, {hi}] (it overrides run.{key}), "
                                 f"got {value}")
+    if not 1.0 <= args.rrd_rate <= 1000.0:
+        raise ScenarioError(f"--rrd-rate: expected frames per second in [1, 1000], got {args.rrd_rate}")
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -107,7 +111,8 @@ def _run(args: argparse.Namespace) -> int:
     from cell.runner import run_scenario
     _check_run_flags(args)
     report = run_scenario(args.scenario, parts=args.parts, duration_s=args.duration,
-                          seed=args.seed, rrd=args.rrd, progress=not args.quiet and sys.stderr.isatty())
+                          seed=args.seed, rrd=args.rrd, rrd_rate_hz=args.rrd_rate,
+                          progress=not args.quiet and sys.stderr.isatty())
     if args.json == "-":
         json.dump(report, sys.stdout, indent=2)
         print()

@@ -175,13 +175,14 @@ def scenario_with(scenario: Scenario, parts: int | None, duration_s: float | Non
 
 def run_scenario(name: str | None = None, *, parts: int | None = None,
                  duration_s: float | None = None, seed: int | None = None,
-                 rrd: str | None = None, progress: bool = False) -> dict[str, Any]:
+                 rrd: str | None = None, rrd_rate_hz: float = 30.0,
+                 progress: bool = False) -> dict[str, Any]:
     """Load, build and run a scenario; the report as a dict (see cell.report)."""
     scenario = scenario_with(load(name), parts, duration_s, seed)
     recorder = None
     if rrd:
         from cell.recording.session import make_recorder
-        recorder = make_recorder(scenario, rrd)
+        recorder = make_recorder(scenario, rrd, rate_hz=rrd_rate_hz)
     cell = build_cell(scenario, recorder=recorder)
     if recorder is not None:
         from cell.recording.session import attach_recorder
