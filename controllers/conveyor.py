@@ -14,7 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from cell.signals import SignalImage
-from controllers.statemachine import Action, Condition, StateMachine
+from controllers.statemachine import Action, Condition, RunsTable, StateMachine
 from controllers.table import State, Table, Transition
 
 # Eye clear this long in `holding` without a pick: restart the belt, s (a pick clears the eye
@@ -46,7 +46,7 @@ class ConveyorConfig:
     name: str = "cv1"
 
 
-class ConveyorController:
+class ConveyorController(RunsTable):
     """Runs `CONVEYOR_TABLE` for one conveyor once per PLC scan."""
 
     def __init__(self, config: ConveyorConfig) -> None:
@@ -98,17 +98,6 @@ class ConveyorController:
             self._clear_since = t
         self.sm.scan(image)
 
-    def describe(self) -> str:
-        """The conveyor's table as text."""
-        return self.sm.describe()
-
-    def interlock_waits_s(self) -> dict[str, float]:
-        """Seconds waited at the conveyor's interlocks."""
-        return self.sm.interlock_waits_s()
-
-    def time_by_category(self) -> dict[str, float]:
-        """Seconds the conveyor was busy, idle, blocked and starved."""
-        return self.sm.time_by_category()
 
     def _clear_long(self, image: SignalImage) -> bool:
         return (self._clear_since is not None

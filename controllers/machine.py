@@ -34,7 +34,7 @@ from dataclasses import dataclass, field
 
 from cell.errors import ScenarioError
 from cell.signals import SignalImage
-from controllers.statemachine import Action, Condition, StateMachine
+from controllers.statemachine import Action, Condition, RunsTable, StateMachine
 from controllers.table import State, Table, Transition
 
 # Status lamp codes (contract: mc1.lamp int: 0 off, 1 green, 2 amber, 3 red).
@@ -112,7 +112,7 @@ class MachineConfig:
                                 f"got {self.machining_time_s!r}")
 
 
-class MachineController:
+class MachineController(RunsTable):
     """Runs `MACHINE_TABLE` for one machining centre once per PLC scan."""
 
     def __init__(self, config: MachineConfig) -> None:
@@ -187,17 +187,6 @@ class MachineController:
             return self.sm.entered_at + self.config.machining_time_s
         return float("inf")
 
-    def describe(self) -> str:
-        """The machine's table as text."""
-        return self.sm.describe()
-
-    def interlock_waits_s(self) -> dict[str, float]:
-        """Seconds waited at each of the machine's own interlocks."""
-        return self.sm.interlock_waits_s()
-
-    def time_by_category(self) -> dict[str, float]:
-        """Seconds the machine was busy, idle, blocked and starved."""
-        return self.sm.time_by_category()
 
     def _status(self, image: SignalImage) -> None:
         s, state = self.sig, self.sm.state

@@ -251,3 +251,21 @@ class StateMachine:
     def describe(self) -> str:
         """The state table as text (what `workcell sequence` prints)."""
         return format_table(self.table, {a: x.guards for a, x in self.actions.items()})
+
+
+class RunsTable:
+    """Mixin for a controller that runs one state machine `self.sm`: its reports, by delegation."""
+
+    sm: StateMachine
+
+    def describe(self) -> str:
+        """The controller's state table as text."""
+        return self.sm.describe()
+
+    def interlock_waits_s(self) -> dict[str, float]:
+        """Seconds waited at each of the controller's named interlocks."""
+        return self.sm.interlock_waits_s()
+
+    def time_by_category(self) -> dict[str, float]:
+        """Seconds the device was busy, idle, blocked and starved."""
+        return self.sm.time_by_category()
