@@ -1,7 +1,7 @@
 """Simulation speed of the cell: real-time factor, where the wall time goes, scaling (issue 6).
 
     /tmp/venv/bin/python bench/run.py [--slice-s 600] [--shift] [--replay-s 120]
-                                      [--parts 10 50 200] [--sweep-s 60] [--json PATH]
+                                      [--parts 10 50 200] [--sweep-s 60] [--no-skip] [--json PATH]
 
 For the default scenario and the double-gripper one, in one process:
 - the real-time factor over a slice of simulated time (default 600 s), extrapolated to an 8-hour
@@ -18,6 +18,9 @@ For the default scenario and the double-gripper one, in one process:
   arrivals every 2 s and a belt queue of that size: the belt fills up to what it holds, the rest
   waits in the store asleep);
 - sweep scaling: the same set of short runs (different seeds) with 1 and 2 worker processes.
+- the simulated time coasted without physics by quiescent-time skipping (cell.sim.quiescence,
+  the scenario's `run.skip_quiescent`; `--no-skip` turns it off for every run to compare); the
+  coasting's own cost is counted under physics.
 Prints a rich table and writes bench/results/run.json. Nothing here asserts on wall time.
 """
 
@@ -45,11 +48,20 @@ SWEEP_ARRIVAL_PERIOD_S = 2.0           # faster than any cycle: the belt queue f
 TARGET_RTF = 480.0                     # issue 6: a shift in at most 60 s
 TARGET_OVERHEAD = 0.15                 # issue 6: loop at most 15 % over raw mj_step
 TARGET_SCALING = 1.9                   # issue 6: 1 -> 2 workers
+SKIP = {"off": False}                  # --no-skip: run.skip_quiescent = false in every run
+
+
+def _scenario(name: str, sim_s: float, seed: int):
+    """The bench's scenario: `name` for sim_s, with skipping off under --no-skip."""
+    sc = scenario_with(load(name), 0, sim_s, seed)
+    if SKIP["off"]:
+        sc = dataclasses.replace(sc, run=dataclasses.replace(sc.run, skip_quiescent=False))
+    return sc
 
 
 def _run(name: str, sim_s: float, seed: int = 1, **changes: Any) -> dict[str, Any]:
     """Build and run `name` for sim_s; wall-time split and step statistics."""
-    sc = scenario_with(load(name), 0, sim_s, seed)
+    sc = _scenario(name, sim_s, seed)
     if changes:
         sc = dataclasses.replace(sc, arrivals=dataclasses.replace(sc.arrivals, **changes))
     t0 = time.perf_counter()
@@ -70,12 +82,16 @@ def _run(name: str, sim_s: float, seed: int = 1, **changes: Any) -> dict[str, An
     hooks = sim.wall_hooks_s
     loop = wall - sim.wall_physics_s - sim.wall_io_s - sim.wall_controllers_s - sim.wall_record_s - hooks
     counts = cell.plant.ledger.counts()
-    return {"scenario": name, "sim_s": sim.t, "wall_s": wall - hooks, "build_s": build_s,
+    quiet = sim.quiet
+    return {"skip_quiescent": quiet is not None,
+            "skipped_s": quiet.skipped_s if quiet is not None else 0.0,
+            "skipped_steps": quiet.skipped_steps if quiet is not None else 0,
+            "scenario": name, "sim_s": sim.t, "wall_s": wall - hooks, "build_s": build_s,
             "rtf": sim.t / (wall - hooks), "cpu_s": cpu, "rtf_cpu": sim.t / max(cpu, 1e-9),
             "steps": sim.steps, "dt_s": cell.plant.m.opt.timestep,
             "split_s": {"physics": sim.wall_physics_s, "controllers": sim.wall_controllers_s,
                         "signals": sim.wall_io_s, "recording": sim.wall_record_s, "loop": loop},
-            "us_per_step_physics": sim.wall_physics_s / max(sim.steps, 1) * 1e6,
+            "us_per_step_physics": sim.wall_physics_s / max(sim.steps - (quiet.skipped_steps if quiet else 0), 1) * 1e6,
             "us_per_scan_logic": (wall - hooks - sim.wall_physics_s) / max(scans[0], 1) * 1e6,
             "mean_awake_trees": awake[0] / max(scans[0], 1), "ntree": cell.plant.m.ntree,
             "mean_contacts": ncon[0] / max(scans[0], 1), "parts_completed": counts["parts_completed"],
@@ -85,7 +101,7 @@ def _run(name: str, sim_s: float, seed: int = 1, **changes: Any) -> dict[str, An
 
 def _replay(name: str, sim_s: float) -> dict[str, Any]:
     """Raw mj_step on a copy of each state the loop steps from (see the module docstring)."""
-    sc = scenario_with(load(name), 0, sim_s, 1)
+    sc = _scenario(name, sim_s, 1)
     cell = build_cell(sc)
     m, sim = cell.plant.m, cell.sim
     shadow = mujoco.MjData(m)
@@ -126,7 +142,8 @@ def _table(results: dict[str, Any]) -> None:
     con = Console(width=150)
     t = Table(title=f"workcell speed ({results['machine']['cpus']} cpus, slice {results['slice_s']:g} s)")
     for col in ("scenario", "RTF", "RTF cpu", "shift wall s", "physics", "controllers", "signals",
-                "recording", "loop", "us/step phys", "loop/raw mj_step", "awake trees", "contacts"):
+                "recording", "loop", "us/step phys", "loop/raw mj_step", "awake trees", "contacts",
+                "skipped"):
         t.add_column(col, justify="right")
     for r in results["runs"]:
         sp = r["split_s"]
@@ -136,7 +153,8 @@ def _table(results: dict[str, Any]) -> None:
         t.add_row(r["scenario"], f"{r['rtf']:.1f}", f"{r['rtf_cpu']:.1f}", f"{SHIFT_S / r['rtf']:.0f}", pct["physics"],
                   pct["controllers"], pct["signals"], pct["recording"], pct["loop"],
                   f"{r['us_per_step_physics']:.1f}", f"{ratio:.2f}" if ratio else "-",
-                  f"{r['mean_awake_trees']:.1f}/{r['ntree']}", f"{r['mean_contacts']:.1f}")
+                  f"{r['mean_awake_trees']:.1f}/{r['ntree']}", f"{r['mean_contacts']:.1f}",
+                  f"{100 * r['skipped_s'] / r['sim_s']:.0f} %" if r["skip_quiescent"] else "off")
     con.print(t)
     s = Table(title="cost as the work grows (parts in the system)")
     for col in ("parts (pool)", "released", "RTF", "us/step phys", "us/scan logic", "awake trees", "contacts"):
@@ -161,13 +179,15 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     ap.add_argument("--parts", type=int, nargs="*", default=[10, 50, 200])
     ap.add_argument("--sweep-s", type=float, default=60.0, help="simulated seconds per sweep run")
     ap.add_argument("--sweep-runs", type=int, default=4)
+    ap.add_argument("--no-skip", action="store_true", help="run.skip_quiescent = false everywhere")
     ap.add_argument("--json", type=Path, default=ROOT / "bench" / "results" / "run.json")
     args = ap.parse_args(argv)
+    SKIP["off"] = args.no_skip
     slice_s = SHIFT_S if args.shift else args.slice_s
     results: dict[str, Any] = {
         "machine": {"cpus": os.cpu_count(), "python": platform.python_version(),
                     "mujoco": mujoco.__version__, "platform": platform.platform()},
-        "slice_s": slice_s, "extrapolated": not args.shift,
+        "slice_s": slice_s, "extrapolated": not args.shift, "skip_quiescent": not args.no_skip,
         "targets": {"rtf": TARGET_RTF, "loop_overhead": TARGET_OVERHEAD, "scaling": TARGET_SCALING},
         "runs": [], "parts_sweep": []}
     for name in SCENARIOS:

@@ -116,7 +116,8 @@ def build_cell(scenario: Scenario, recorder=None) -> Cell:
     servo = safety.servo if safety is not None else robot
     sim = Simulation(plant, image, servo, [controllers], scan_s=scenario.run.scan_s,
                      path_rate_hz=scenario.run.path_rate_hz, source=scenario.source or scenario.name,
-                     watch=_watch(cmap), recorder=recorder, io_blocks=io_blocks)
+                     watch=_watch(cmap), recorder=recorder, io_blocks=io_blocks,
+                     skip_quiescent=scenario.run.skip_quiescent, motion=robot)
     return Cell(scenario, cmap, program, plant, image, controllers, robot, sim, events, safety)
 
 

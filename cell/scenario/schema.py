@@ -22,6 +22,8 @@ class RunSpec:
     physics_dt_s: float = spec(0.002, lo=0.0005, hi=0.01, doc="MuJoCo timestep")
     scan_s: float = spec(0.010, lo=0.001, hi=0.1, doc="PLC scan period")
     path_rate_hz: float = spec(250.0, lo=60.0, hi=2000.0, doc="robot path-update rate")
+    skip_quiescent: bool = spec(True, doc="coast the clock without physics while the cell is "
+                                "still and nothing is commanded (cell.sim.quiescence; exact to a scan)")
 
 
 @dataclass(frozen=True)

@@ -17,6 +17,7 @@ import numpy as np
 
 from cell.errors import ScenarioError
 from cell.sim.plant import Plant
+from cell.sim.quiescence import Quiescence
 
 
 class ScanLogic(Protocol):
@@ -64,7 +65,8 @@ class Simulation:
                  scan_s: float, path_rate_hz: float, source: str = "scenario",
                  watch: tuple[np.ndarray, dict[int, str]] | None = None,
                  recorder=None, on_scan: Callable[[float], None] | None = None,
-                 io_blocks: list[PlantIO] | None = None) -> None:
+                 io_blocks: list[PlantIO] | None = None, skip_quiescent: bool = False,
+                 motion=None) -> None:
         self.plant = plant
         self.image = image
         self.robot = robot_ctrl
@@ -96,6 +98,10 @@ class Simulation:
         # The physics step, mujoco.mj_step(m, d, nstep=k); replaceable by a wrapper with the same
         # signature (bench/run.py times raw mj_step on a copy of each state through it).
         self.step_fn: Callable[..., None] = mujoco.mj_step
+        # Quiescent-time skipping (cell.sim.quiescence): `motion` is the robot controller whose
+        # `moving` says whether a trajectory is active (default: the servo object itself).
+        self.quiet = Quiescence(plant, motion if motion is not None else robot_ctrl) \
+            if skip_quiescent else None
 
     @property
     def t(self) -> float:
@@ -154,13 +160,22 @@ class Simulation:
         i = self.steps
         phys = ctrl = record = 0.0
         w_start = clock()
+        quiet, coast = self.quiet, False
         while d.time < until_s - 1e-12:
             i_scan, i_path = i % n_scan, i % n_path
             if i_scan == 0:
-                self.scan()
+                if quiet is None:
+                    self.scan()
+                else:   # physics may coast through the next scan period if nothing moves
+                    quiet.before_scan(self.image)
+                    self.scan()
+                    coast = quiet.after_scan(self.image)
             if i_path == 0:
                 w0 = clock()
-                plant.set_robot_setpoint(robot.servo(d.time, plant.robot_q()))
+                q_sp = robot.servo(d.time, plant.robot_q())
+                if coast and not quiet.same_setpoint(q_sp):
+                    coast = False
+                plant.set_robot_setpoint(q_sp)
                 w1 = clock()
                 ctrl += w1 - w0
                 if rec is not None and rec.due(d.time):
@@ -168,7 +183,10 @@ class Simulation:
                     record += clock() - w1
             k = min(n_scan - i_scan, n_path - i_path)
             w1 = clock()
-            step(m, d, nstep=k)
+            if coast:
+                quiet.coast(k)
+            else:
+                step(m, d, nstep=k)
             phys += clock() - w1
             i += k
             self.steps = i

@@ -1,0 +1,82 @@
+"""Skipping quiescent physics (cell.sim.quiescence) leaves the cell's results unchanged.
+
+Reference: the same 65 s of the default scenario (three completed parts) with `run.skip_quiescent`
+off, every physics step taken. Both runs must give the same part counts, the same events (kind,
+detail) at the same times within one PLC scan and the same part completion times within one scan,
+and the skipping run must actually have coasted. Never on wall time.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import mujoco
+import numpy as np
+import pytest
+
+from cell.runner import build_cell, scenario_with
+from cell.scenario import load
+
+SIM_S = 65.0   # robot_centred completes parts at ~23.6, 42.6 and 61.5 s
+
+
+def _run(skip: bool) -> dict:
+    sc = scenario_with(load("robot_centred"), 0, SIM_S, 1)
+    sc = dataclasses.replace(sc, run=dataclasses.replace(sc.run, skip_quiescent=skip))
+    cell = build_cell(sc)
+    cell.sim.advance(SIM_S)
+    q = cell.sim.quiet
+    return {"counts": cell.plant.ledger.counts(), "events": list(cell.events),
+            "completed": [p.completed_s for p in cell.plant.ledger.parts if p.completed_s],
+            "skipped_s": q.skipped_s if q is not None else 0.0, "scan_s": sc.run.scan_s,
+            "steps": cell.sim.steps, "t": cell.sim.t, "has_quiet": q is not None}
+
+
+@pytest.fixture(scope="module")
+def runs() -> dict[str, dict]:
+    return {"skip": _run(True), "ref": _run(False)}
+
+
+def test_default_is_on_and_it_coasts(runs: dict[str, dict]) -> None:
+    assert load("robot_centred").run.skip_quiescent
+    assert runs["skip"]["has_quiet"] and not runs["ref"]["has_quiet"]
+    assert runs["skip"]["skipped_s"] > 5.0   # the robot waits ~9 s per cycle at the machine
+
+
+def test_same_clock(runs: dict[str, dict]) -> None:
+    assert runs["skip"]["steps"] == runs["ref"]["steps"]
+    assert runs["skip"]["t"] == runs["ref"]["t"]   # the same timestep additions as mj_step
+
+
+def test_same_part_counts(runs: dict[str, dict]) -> None:
+    assert runs["skip"]["counts"] == runs["ref"]["counts"]
+    assert runs["ref"]["counts"]["parts_completed"] >= 3
+
+
+def test_same_events_within_one_scan(runs: dict[str, dict]) -> None:
+    fast, ref = runs["skip"]["events"], runs["ref"]["events"]
+    assert [(e["kind"], e["detail"]) for e in fast] == [(e["kind"], e["detail"]) for e in ref]
+    dt = np.array([e["t"] for e in fast]) - np.array([e["t"] for e in ref])
+    assert np.all(np.abs(dt) <= runs["ref"]["scan_s"] + 1e-9)
+    assert not any(e["kind"] in ("collision", "part_scrapped") for e in fast)
+
+
+def test_same_cycle_times_within_one_scan(runs: dict[str, dict]) -> None:
+    fast, ref = np.diff(runs["skip"]["completed"]), np.diff(runs["ref"]["completed"])
+    assert len(fast) == len(ref) >= 2
+    assert np.all(np.abs(fast - ref) <= runs["ref"]["scan_s"] + 1e-9)
+
+
+def test_coast_clock_matches_mj_step() -> None:
+    """Coasting k steps adds the timestep as mj_step does; the spindle turns by qvel * k * dt."""
+    cell = build_cell(scenario_with(load("robot_centred"), 0, 1.0, 1))
+    q, d, m = cell.sim.quiet, cell.plant.d, cell.plant.m
+    d.qvel[q._sp_dof] = 80.0
+    ref = mujoco.MjData(m)
+    mujoco.mj_copyData(ref, m, d)
+    mujoco.mj_step(m, ref, nstep=7)
+    a0 = float(d.qpos[q._sp_qadr])
+    q.coast(7)
+    assert d.time == ref.time
+    assert d.qpos[q._sp_qadr] == pytest.approx(a0 + 80.0 * 7 * m.opt.timestep, rel=1e-12)
+    assert q.skipped_steps == 7
