@@ -29,7 +29,7 @@ from cell.sim.safety_setup import build_safety
 from cell.build.safety_layout import WATCH_GROUPS, watch_groups
 from cell.timeline import timeline_intervals
 from controllers.cell_controller import CellConfig
-from controllers.cell_faults import FaultConfig
+from controllers.fault_config import FaultConfig
 from controllers.machine import MachineConfig
 from controllers.robot import RobotController
 from controllers.scan import Controllers, build_controllers

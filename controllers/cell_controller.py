@@ -19,7 +19,8 @@ from dataclasses import dataclass, field
 
 from cell.errors import ScenarioError
 from cell.signals import SignalImage
-from controllers.cell_faults import FaultConfig, FaultSupervisor
+from controllers.cell_faults import FaultSupervisor
+from controllers.fault_config import FaultConfig
 from controllers.job_handshake import JobHandshake
 from controllers.pallet import PalletHandler
 from controllers.sequences import VARIANTS, required_jobs, table_for

@@ -12,7 +12,7 @@ from __future__ import annotations
 import pytest
 
 from cell.fault_report import faults_figures, merge
-from controllers.cell_faults import FaultConfig
+from controllers.fault_config import FaultConfig
 from controllers.conveyor import EYE_CLEAR_RESTART_S
 from controllers.machine import MACHINE_TIMEOUTS_S
 from fakeplant import FakeTimes

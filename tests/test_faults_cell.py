@@ -20,7 +20,7 @@ import pytest
 from cell.runner import Cell, build_cell, run_cell
 from cell.scenario import load
 from cell.scenario.events import EventSpec
-from controllers.cell_faults import FaultConfig
+from controllers.fault_config import FaultConfig
 
 SCAN_S = 0.010  # run.scan_s of the scenarios
 TOL_S = 3 * SCAN_S  # detection latency: sampled at the next scan, then one controller scan
