@@ -11,7 +11,6 @@ import time
 from dataclasses import dataclass, field
 from typing import Any
 
-import mujoco
 import numpy as np
 
 from cell.analytic import analytic_cycle
@@ -56,7 +55,7 @@ def _watch(cmap: CellMap) -> tuple[np.ndarray, dict[int, str]]:
     """Geom -> group id for the contact check (robot and gripper vs machine, conveyor, pallet)."""
     m = cmap.model
     mask = np.zeros(m.ngeom, dtype=np.int8)
-    robot_root = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "r1/arm6")
+    robot_root = min(cmap.robot_bodies)   # the arm's base, bolted to its pedestal
     for g in range(m.ngeom):
         b = int(m.geom_bodyid[g])
         if b in cmap.robot_bodies and b != robot_root:

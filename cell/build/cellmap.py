@@ -139,8 +139,8 @@ def relative_pose(data: mujoco.MjData, a: int, b: int) -> np.ndarray:
 
 def map_cell(model: mujoco.MjModel, scenario: Scenario) -> CellMap:
     """Look up every id of `model` that the plant uses."""
-    J, B, S, A, G, SE = (mujoco.mjtObj.mjOBJ_JOINT, mujoco.mjtObj.mjOBJ_BODY, mujoco.mjtObj.mjOBJ_SITE,
-                         mujoco.mjtObj.mjOBJ_ACTUATOR, mujoco.mjtObj.mjOBJ_GEOM, mujoco.mjtObj.mjOBJ_SENSOR)
+    J, B, S, A, G = (mujoco.mjtObj.mjOBJ_JOINT, mujoco.mjtObj.mjOBJ_BODY, mujoco.mjtObj.mjOBJ_SITE,
+                     mujoco.mjtObj.mjOBJ_ACTUATOR, mujoco.mjtObj.mjOBJ_GEOM)
     r = scenario.robot.name
     cv, mc, pal = scenario.conveyor.name, scenario.machine.name, scenario.pallet.name
     joints = [_id(model, J, f"{r}/joint{i}") for i in range(1, 7)]
