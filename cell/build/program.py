@@ -25,7 +25,9 @@ from controllers.robot_jobs import Job, Move
 PLACE_GAP_M = 0.002         # release a part this far above the pallet board
 SEAT_GAP_M = -0.001         # ... and pressed 1 mm onto the fixture seat, so it is sensed while held
 CARRY_CLEARANCE_M = 0.03    # a carried part's underside clears the fixture jaws by this
+CUP_PRESS_M = 0.0           # a vacuum cup touches the part's top face (suction acts across a 2 mm gap)
 FIXED_JAW_FACE_Y_M = -0.0255  # fixed jaw face in the machine frame (models/machining_centre)
+JAW_CLEARANCE_M = 0.001       # set down 1 mm off the fixed jaw; the clamp pushes the part to it
 # Robot zone of a machine, in the machine's frame: from just outside the door plane (x = 0.26 m,
 # models/machining_centre) back through the enclosure. The approach point lies outside it.
 ZONE_LOCAL_LO = np.array([-0.60, -0.45, 0.0])
@@ -87,6 +89,9 @@ def build_program(scenario: Scenario, cmap: CellMap) -> Program:
              for name, t in cmap.tools.items()}
     robot = arm6_robot(base=world_T_base, tool=tools["gA"])
     half = part_half_extents(scenario)
+    # Where the TCP holds the part, above its centre: fingers grip it at mid-height, a vacuum cup
+    # at its top face, pressed on by CUP_PRESS_M.
+    grip = np.array([0.0, 0.0, half[2] - CUP_PRESS_M if scenario.gripper.kind == "vacuum" else 0.0])
     base_xy = world_T_base[:2, 3]
 
     def yaw_to(p: np.ndarray) -> float:
@@ -98,7 +103,7 @@ def build_program(scenario: Scenario, cmap: CellMap) -> Program:
 
     pick_T = site_pose(data, cmap.pick_site)
     along = pick_T[:3, 0]                      # belt travel direction
-    pick = pick_T[:3, 3] - along * half[0] + np.array([0, 0, half[2]])
+    pick = pick_T[:3, 3] - along * half[0] + np.array([0, 0, half[2]]) + grip
     # Fingers close across the belt (tool y across it), clear of the part stop downstream.
     yaw = _facing(float(np.arctan2(along[1], along[0])), yaw_to(pick))
     points["pick"] = pose(_down(yaw), pick)
@@ -113,8 +118,9 @@ def build_program(scenario: Scenario, cmap: CellMap) -> Program:
     mc_R = data.site_xmat[cmap.fixture_site].reshape(3, 3)
     # The part is set against the fixed jaw (machine -y), not centred on the fixture site
     # (models/machining_centre/README.md); fingers close along the machine's x, clear of the jaws.
-    jaw_y = FIXED_JAW_FACE_Y_M + half[1]
-    seat = fixture + mc_R[:, 1] * jaw_y + [0, 0, half[2] + SEAT_GAP_M]
+    jaw_y = FIXED_JAW_FACE_Y_M + half[1] + JAW_CLEARANCE_M
+    press = SEAT_GAP_M / 2 if scenario.gripper.kind == "vacuum" else SEAT_GAP_M   # a cup is stiff
+    seat = fixture + mc_R[:, 1] * jaw_y + [0, 0, half[2] + press] + grip
     carry_z = seat[2] + 2 * half[2] + CARRY_CLEARANCE_M
     yaw = _facing(float(np.arctan2(mc_R[1, 1], mc_R[0, 1])), yaw_to(fixture))
     points["mc_fixture"] = pose(_down(yaw), seat)
@@ -125,7 +131,7 @@ def build_program(scenario: Scenario, cmap: CellMap) -> Program:
 
     for k, site in enumerate(cmap.slot_sites):
         top = data.site_xpos[site].copy()
-        centre = top + [0, 0, half[2] + PLACE_GAP_M]
+        centre = top + [0, 0, half[2] + PLACE_GAP_M] + grip
         yaw = yaw_to(centre)
         points[f"slot{k}"] = pose(_down(yaw), centre)
         points[f"slot{k}_above"] = pose(_down(yaw), centre + [0, 0, lift])
