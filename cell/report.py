@@ -40,10 +40,6 @@ def cycle_times(ledger: Ledger) -> list[float]:
     return [done[0] - first_release] + list(np.diff(done))
 
 
-def steady_cycle_times(ledger: Ledger) -> list[float]:
-    """Cycle times without the first part's (which includes the cell's start-up)."""
-    return cycle_times(ledger)[1:]
-
 
 def build_report(*, scenario: str, ledger: Ledger, sim_time_s: float, wall_time_s: float,
                  utilization: dict[str, dict[str, float]], interlock_waits_s: dict[str, float],

@@ -17,6 +17,7 @@ import numpy as np
 
 from cell.build.frames import yaw_quat
 from cell.build.safety_layout import add_safety
+from cell.devices import attach_device
 from cell.errors import ModelError
 from cell.scenario import Scenario
 
@@ -110,12 +111,10 @@ def build_spec(scenario: Scenario) -> mujoco.MjSpec:
     return spec
 
 
-def _frame(spec: mujoco.MjSpec, xyz, yaw_deg: float) -> mujoco.MjsFrame:
-    return spec.worldbody.add_frame(pos=list(xyz), quat=yaw_quat(np.radians(yaw_deg)))
-
-
 def _add_device(spec: mujoco.MjSpec, kind: str, name: str, xyz, yaw_deg: float) -> None:
-    spec.attach(device_spec(kind), prefix=f"{name}/", frame=_frame(spec, xyz, yaw_deg))
+    """Attach models/<kind> as instance `name` at `xyz`, turned `yaw_deg` about the vertical."""
+    attach_device(spec, device_spec(kind), f"{name}/", pos=tuple(xyz),
+                  quat=tuple(yaw_quat(np.radians(yaw_deg))))
 
 
 def _add_robot(spec: mujoco.MjSpec, scenario: Scenario) -> None:
@@ -127,8 +126,7 @@ def _add_robot(spec: mujoco.MjSpec, scenario: Scenario) -> None:
                                 pos=[base[0], base[1], h],
                                 size=[PEDESTAL_HALF_XY_M, PEDESTAL_HALF_XY_M, h],
                                 rgba=[0.3, 0.3, 0.32, 1])
-    spec.attach(device_spec(robot.model), prefix=f"{robot.name}/",
-                frame=_frame(spec, base, robot.base_yaw_deg))
+    _add_device(spec, robot.model, robot.name, base, robot.base_yaw_deg)
     kind, _ = GRIPPERS[scenario.gripper.kind]
     flange = spec.site(f"{robot.name}/flange")
     if flange is None:

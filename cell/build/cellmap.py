@@ -38,7 +38,6 @@ class CellMap:
     """Ids by name for the compiled cell."""
     model: mujoco.MjModel
     robot_qpos: np.ndarray
-    robot_qvel: np.ndarray
     robot_dof: np.ndarray
     robot_act: np.ndarray
     robot_bodies: frozenset[int]
@@ -162,7 +161,6 @@ def map_cell(model: mujoco.MjModel, scenario: Scenario) -> CellMap:
     return CellMap(
         model=model,
         robot_qpos=model.jnt_qposadr[joints].copy(),
-        robot_qvel=model.jnt_dofadr[joints].copy(),
         robot_dof=model.jnt_dofadr[joints].copy(),
         robot_act=np.array(acts),
         robot_bodies=_subtree(model, _id(model, B, f"{r}/arm6")),

@@ -42,7 +42,6 @@ class Program:
     points: dict[str, np.ndarray]   # name -> world_T_tcp (4x4) or joint vector (6,)
     jobs: dict[str, Job]
     zones: dict[str, tuple[np.ndarray, np.ndarray]]
-    point_keys: dict[str, str]      # point -> the scenario key it derives from
 
 
 def _facing(axis_yaw: float, radial_yaw: float) -> float:
@@ -139,7 +138,7 @@ def build_program(scenario: Scenario, cmap: CellMap) -> Program:
 
     jobs = _teach(_jobs(scenario, len(cmap.slot_sites)), robot, tools, points, keys, scenario)
     zones = {scenario.machine.name: _machine_zone(cmap, data, scenario.machine.name)}
-    return Program(robot=robot, tools=tools, points=points, jobs=jobs, zones=zones, point_keys=keys)
+    return Program(robot=robot, tools=tools, points=points, jobs=jobs, zones=zones)
 
 
 def _jobs(scenario: Scenario, n_slots: int) -> dict[str, Job]:

@@ -91,7 +91,6 @@ class Plant(PartFlow):
     def _cache_views(self) -> None:
         """Views and names the per-scan methods use (each MjData attribute access costs 1-2 us)."""
         m, d, c = self.m, self.d, self.cmap
-        self.q = d.qpos[c.robot_qpos]          # fancy index: copy; refreshed by robot_q()
         self.sensordata = d.sensordata
         self.ctrl = d.ctrl
         self.qvel = d.qvel
