@@ -240,11 +240,20 @@ class FaultSupervisor:
         self._t_last = t
         if self.stop_active:
             image[s["stop"]] = True  # over the safety controller's False of this scan
-        a.set(image, t, "machine_fault", image[s["mc_alarm"]] is True, "machine fault input on")
+        # Each alarm follows its input; the detail text is built only when one is raised.
+        if image[s["mc_alarm"]] is True:
+            a.raise_(image, t, "machine_fault", "machine fault input on")
+        else:
+            a.clear(image, t, "machine_fault")
         mc_wait = str(image[s["mc_wait"]])
-        a.set(image, t, "machine_timeout", mc_wait != "", f"{s['mc_wait']}: {mc_wait}")
-        a.set(image, t, "robot_fault", image[s["robot_fault"]] is True,
-              str(image[s["robot_reason"]]))
+        if mc_wait != "":
+            a.raise_(image, t, "machine_timeout", f"{s['mc_wait']}: {mc_wait}")
+        else:
+            a.clear(image, t, "machine_timeout")
+        if image[s["robot_fault"]] is True:
+            a.raise_(image, t, "robot_fault", str(image[s["robot_reason"]]))
+        else:
+            a.clear(image, t, "robot_fault")
         eye, mc_part = image[s["eye"]] is True, image[s["mc_part"]] is True
         cl_open, cl_closed = image[s["clamp_open"]] is True, image[s["clamp_closed"]] is True
         self._check(image, t, "pick_eye_stuck", eye and self._stuck_eye()
@@ -257,7 +266,8 @@ class FaultSupervisor:
         in_fault = sm.state in FAULT_STATE_NAMES
         _track(self.episodes, in_fault, t, sm.state)
         w = sm.waiting_for
-        causes = [n for n in a.active_names() if w is not None and self._explains(n, w)]
+        causes = ([n for n in a.active_names() if self._explains(n, w)]
+                  if w is not None and a.active() else [])
         _track(self.halted, in_fault or bool(causes), t, ",".join(causes) or sm.state)
         if not in_fault:
             self._reset_seen = False
@@ -274,7 +284,7 @@ class FaultSupervisor:
         limit = self.timeout_of.get(w)
         if limit is None:
             return
-        primary = any(self.alarms.active(n) for n in PRIMARY_ALARMS)
+        primary = self.alarms.active() and any(self.alarms.active(n) for n in PRIMARY_ALARMS)
         if primary or image[self.sig["stop"]] is True or sm.state in FAULT_STATE_NAMES:
             self._paused_s += dt
         elif sm.time_waiting(t) - self._paused_s >= limit:

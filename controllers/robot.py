@@ -42,6 +42,27 @@ IN_POSITION_TOL_RAD = 0.001
 ZONE_Q_TOL_RAD = 1e-6
 
 
+# Zone margins are shortened by this (m) against rounding in FK and the margin itself.
+ZONE_MARGIN_ROUNDING_M = 1e-9
+
+
+def _reach_bound_m(robot: DHRobot, offsets: np.ndarray) -> np.ndarray:
+    """Per joint i, an upper bound R_i (m) on the distance from its axis to the flange or a TCP.
+
+    Axis i is z of frame i-1 through that frame's origin; links i..n and the tool offset lead from
+    there to the point, each link displacing by sqrt(a^2 + d^2) <= |a| + |d|, so
+    R_i = sum_{j >= i} (|a_j| + |d_j|) + max |tool offset| in every configuration.
+    """
+    tool = float(np.max(np.linalg.norm(offsets, axis=1))) if len(offsets) else 0.0
+    lengths = np.array([abs(lk.a) + abs(lk.d) for lk in robot.links])
+    return np.cumsum(lengths[::-1])[::-1] + tool
+
+
+def _max_abs_diff(a: list[float], b: list[float]) -> float:
+    """max_i |a_i - b_i| of two short lists of floats (the same IEEE operations as numpy's)."""
+    return max(abs(x - y) for x, y in zip(a, b))
+
+
 class SignalAccess(Protocol):
     """What the controller needs of a signal image (cell.signals.SignalImage, or a dict)."""
 
@@ -116,9 +137,15 @@ class RobotController:
         self._sig_zone = tuple((z, f"{p}.in_zone.{z}") for z in self.zones)
         # Recompute zone and home flags when a joint moved more than this (0: on any change).
         self.status_q_tol_rad = ZONE_Q_TOL_RAD
-        self._zone_q: np.ndarray | None = None      # joints the cached zone flags are for
+        self._zone_q: list[float] | None = None     # joints the cached zone flags are for
         self._zone_flags: dict[str, bool] = {}
-        self._home_q: np.ndarray | None = None      # joints the cached at_home flag is for
+        # Skip FK while no point can have reached a zone face (see `in_zones`); False: FK on
+        # every change of the measured joints beyond status_q_tol_rad.
+        self.zone_bound = not robot._any_prismatic
+        self._zone_margin_m = -np.inf
+        self._zone_reach_m = _reach_bound_m(robot, self.planner._tcp_offsets).tolist()
+        self._q_home_list = self.q_home.tolist()
+        self._home_q: list[float] | None = None     # joints the cached at_home flag is for
         self._home_flag = False
 
     # --------------------------------------------------------------------------- signals
@@ -257,7 +284,7 @@ class RobotController:
             traj = self.plans[self.move_index].trajectory
             target = self._target_rate()
             self.scaler.step(dt, target, traj.duration)
-            q, qd, _ = self.scaler.state(traj)
+            q, qd = self.scaler.q_qd(traj)
             self.q_setpoint, self.qd_setpoint = q, qd
             if target > 0.0 or self.scaler.rate > 0.0:
                 self.move_elapsed_s += dt  # a held stop is not moving time
@@ -282,23 +309,46 @@ class RobotController:
     def at_home(self) -> bool:
         """Measured joints within the in-position tolerance of the home point (recomputed when a
         joint has moved more than `status_q_tol_rad` since the last check)."""
-        q, last = self.q_measured, self._home_q
-        if last is None or float(np.max(np.abs(q - last))) > self.status_q_tol_rad:
-            self._home_q = np.array(q, dtype=float)
-            self._home_flag = bool(np.max(np.abs(q - self.q_home)) <= self.tol)
+        q = self.q_measured.tolist()   # six Python floats: cheaper than numpy on six elements
+        last = self._home_q
+        if last is None or _max_abs_diff(q, last) > self.status_q_tol_rad:
+            self._home_q = q
+            self._home_flag = _max_abs_diff(q, self._q_home_list) <= self.tol
         return self._home_flag
 
     def in_zones(self) -> dict[str, bool]:
-        """For each zone, whether the flange or any TCP (FK of the measured joints) is inside."""
+        """For each zone, whether the flange or any TCP (FK of the measured joints) is inside.
+
+        FK runs only when a flag could have changed. With the points computed at joints q0 at
+        least `margin` (m) from every zone face (inside or out, measured per axis), a point at
+        joints q has moved at most sum_i |q_i - q0_i| R_i (m), R_i bounding the distance of every
+        point from joint axis i (`_reach_bound_m`; integrated along the straight line from q0 to q
+        in joint space): while that stays below the margin no
+        point can have crossed a face, and the flags are those at q0, exactly.
+        """
         if not self.zones:
             return {}
         q = self.q_measured
         last = self._zone_q
-        if last is None or float(np.max(np.abs(q - last))) > self.status_q_tol_rad:
-            pts = self.planner.tcp_points(q)
-            self._zone_q = np.array(q, dtype=float)
-            self._zone_flags = {z: bool(np.any(np.all((pts >= lo) & (pts <= hi), axis=1)))
-                                for z, (lo, hi) in self.zones.items()}
+        if last is not None:
+            dq = [abs(a - b) for a, b in zip(q.tolist(), last)]
+            if max(dq) <= self.status_q_tol_rad:
+                return dict(self._zone_flags)
+            if self.zone_bound and sum(d * r for d, r in zip(dq, self._zone_reach_m)) \
+                    < self._zone_margin_m:
+                return dict(self._zone_flags)
+        pts = self.planner.tcp_points(q)
+        self._zone_q = q.tolist()
+        self._zone_flags = {z: bool(np.any(np.all((pts >= lo) & (pts <= hi), axis=1)))
+                            for z, (lo, hi) in self.zones.items()}
+        # Per point and zone, the distance to the nearest face to cross (per axis, an L-infinity
+        # distance, which no Euclidean displacement smaller than it can cover).
+        margin = np.inf
+        for lo, hi in self.zones.values():
+            inside = np.minimum(pts - lo, hi - pts).min(axis=1)      # > 0 inside: to leave
+            outside = np.maximum(lo - pts, pts - hi).max(axis=1)     # > 0 outside: to enter
+            margin = min(margin, float(np.abs(np.where(inside >= 0.0, inside, outside)).min()))
+        self._zone_margin_m = margin - ZONE_MARGIN_ROUNDING_M
         return dict(self._zone_flags)
 
     @property

@@ -29,7 +29,20 @@ class PiecewisePolynomial:
 
     def _powers(self, tau: float) -> np.ndarray:
         """Rows d^i/dt^i of [1, tau, tau^2, ...] for i = 0, 1, 2 (built from Python floats: a
-        (3, deg+1) array filled element by element costs several times more)."""
+        (3, deg+1) array filled element by element costs several times more). The cubic and
+        quadratic pieces the planner makes take a flat literal, with the same floating-point
+        operations as the general form (`_powers_general`), so bit for bit the same rows."""
+        deg = self.degree
+        if deg == 3:
+            t2 = tau * tau
+            return np.array((1.0, tau, t2, t2 * tau, 0.0, 1.0, 2 * tau, 3 * tau ** 2,
+                             0.0, 0.0, 2.0, 6 * tau)).reshape(3, 4)
+        if deg == 2:
+            return np.array((1.0, tau, tau * tau, 0.0, 1.0, 2 * tau, 0.0, 0.0, 2.0)).reshape(3, 3)
+        return self._powers_general(tau)
+
+    def _powers_general(self, tau: float) -> np.ndarray:
+        """`_powers` for any degree."""
         deg = self.degree
         row0 = [1.0] * (deg + 1)
         pw = 1.0

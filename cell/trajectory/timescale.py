@@ -59,6 +59,12 @@ class PathTimeScaler:
         self.rate = new_rate
         return self.s
 
+    def q_qd(self, profile: Profile) -> tuple[np.ndarray, np.ndarray]:
+        """Commanded (q, qd) of `profile` at the current path time and rate (`state` without
+        the acceleration, which the servo does not use)."""
+        q, dq_ds, _ = profile.at_time(self.s)
+        return q, dq_ds * self.rate
+
     def state(self, profile: Profile) -> State:
         """Commanded (q, qd, qdd) of `profile` at the current path time and rate."""
         q, dq_ds, d2q_ds2 = profile.at_time(self.s)
