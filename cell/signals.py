@@ -99,6 +99,24 @@ class SignalImage:
             self._values[name] = value
             self.changes.append((self.t, name, value))
 
+    def assign(self, names: tuple[str, ...] | list[str], values: list[Value]) -> None:
+        """`img[name] = value` for each pair, in order (one call for a block of inputs).
+
+        Same checks, conversions and change records as `__setitem__`.
+        """
+        current, types, changes, t = self._values, self._types, self.changes, self.t
+        for name, value in zip(names, values, strict=True):
+            try:
+                old = current[name]
+            except KeyError:
+                raise self._unknown(name) from None
+            typ = types[name]
+            if value.__class__ is not typ:
+                value = self._convert(name, typ, value)
+            if old != value:
+                current[name] = value
+                changes.append((t, name, value))
+
     def __contains__(self, name: object) -> bool:
         return name in self._values
 

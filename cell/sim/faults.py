@@ -62,6 +62,7 @@ class FaultInjector:
             self.faults.append(_Fault(e, self._target(e, f"{source}: events[{i}]"), e.t_s, t_off))
         self._saved: dict[str, Any] = {}
         self._mark = len(image.changes)
+        self._jams = any(f.event.kind == "conveyor_jam" for f in self.faults)
 
     def _target(self, e: EventSpec, where: str) -> str:
         """The event's target, checked against the plant and the image."""
@@ -100,6 +101,8 @@ class FaultInjector:
     # --- PlantIO ------------------------------------------------------------------------------
     def read(self, t: float, img: SignalImage) -> None:
         """Apply the faults due at `t` (s) on top of the inputs the plant just sampled."""
+        if not self.faults:
+            return
         machine: dict[str, bool] = {}
         air_lost: dict[str, bool] = {}
         jam = False
@@ -126,7 +129,7 @@ class FaultInjector:
             img[f"{name}.fault"] = on
         for tool, lost in air_lost.items():
             self.plant.set_air(tool, not lost)
-        if any(f.event.kind == "conveyor_jam" for f in self.faults):
+        if self._jams:
             self.plant.set_belt_jam(jam)
 
     def _misfeed(self, t: float, f: _Fault) -> None:
@@ -142,6 +145,8 @@ class FaultInjector:
     def write(self, t: float, img: SignalImage) -> None:
         """Log the alarms raised and cleared in this scan."""
         changes = img.changes
+        if len(changes) == self._mark:
+            return
         for i in range(self._mark, len(changes)):
             _, name, value = changes[i]
             if name.startswith(ALARM_PREFIX) and name not in _ALARM_BOOK:

@@ -140,6 +140,12 @@ class Simulation:
         if ncon == 0:
             return
         geoms = d.contact.geom[:ncon]
+        # The same geom pairs as at the last check (a coasted period, sleeping parts): every
+        # robot pair among them was noted then, and a noted pair is never news again.
+        key = geoms.tobytes()
+        if key == getattr(self, "_contacts_checked", None):
+            return
+        self._contacts_checked = key
         groups = self._watch_mask[geoms]
         # Only a contact between two different watched groups, one of them the robot, is news.
         hit = self._robot_pair[groups[:, 0], groups[:, 1]]

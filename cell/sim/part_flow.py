@@ -69,14 +69,18 @@ class PartFlow:
         return float(np.linalg.norm(pos - self.d.site_xpos[self.cmap.infeed_site])) > INFEED_CLEAR_M
 
     def _locate(self, t: float, img, scan_s: float) -> None:
-        c, xpos = self.cmap, self.xpos
+        live = list(self._live())
+        if not live:
+            return
+        c = self.cmap
         (fx, fy, fz), slots = self._site_cache if self._sites_static else self._site_positions()
         half_z = float(self.half[2])
-        for part in list(self._live()):
+        pos = self._part_positions()
+        for part in live:
             where = part.where
             if part.state == SCRAPPED or where in ("out", "dropped") or where.startswith("robot"):
                 continue
-            px, py, pz = xpos[c.part_bodies[part.body]].tolist()
+            px, py, pz = pos[part.body]
             if pz < FLOOR_Z_M:
                 self.scrap(t, part, "dropped: fell to the floor")
                 continue
@@ -85,7 +89,7 @@ class PartFlow:
             if math.hypot(px - fx, py - fy) < 0.03 and abs(pz - fz - half_z) < 0.02:
                 part.where = "fixture"
                 part.state = IN_PROCESS
-                if img[f"{self.n.machine}.spindle_running"] and img[f"{self.n.machine}.clamp_closed"]:
+                if img[self._sig["mc.spindle_running"]] and img[self._sig["mc.clamp_closed"]]:
                     part.machining_s += scan_s
                     if not part.machined and part.machining_s >= self.sc.machine.machining_time_s - 1e-9:
                         part.machined = True
@@ -107,6 +111,15 @@ class PartFlow:
                     self.log(t, "INFO", "part_completed", f"part {part.id} on {self.n.pallet} slot {k}")
                 else:
                     self.scrap(t, part, "placed on the pallet unmachined")
+
+    def _part_positions(self) -> list[list[float]]:
+        """World positions (x, y, z) of the pool's bodies, m, by pool index: one slice of xpos
+        when the pool's bodies are consecutive (they are, as the cell is built), else one row
+        each."""
+        bodies = self._part_body_ids
+        if self._part_rows is not None:
+            return self.xpos[self._part_rows].tolist()
+        return [self.xpos[b].tolist() for b in bodies]
 
     def scrap(self, t: float, part: Part, reason: str) -> None:
         """Count a part as scrapped with its reason and take it out of the cell."""

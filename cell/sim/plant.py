@@ -118,9 +118,21 @@ class Plant(PartFlow):
             ("mc.spindle_running", mc), ("mc.door_cmd", mc), ("mc.clamp_cmd", mc),
             ("mc.spindle_cmd", mc), ("mc.lamp", mc), ("pal.present", pal), ("pal.swap", pal))}
         self._slot_sig = [f"{pal}.slot{k}" for k in range(len(c.slot_sites))]
+        self._eye_blocked_at = EYE_BLOCKED_FRACTION * self._eye_clear
+        self._present_n = PRESENCE_FRACTION * self._weight_n
         self._slot_eyes = SlotEyes(m, d, c.slot_sites)
         self._tool_sig = [(name, tool, f"{r}.{name}.grasp_ok", f"{r}.{name}.open", f"{r}.{name}.close")
                           for name, tool in c.tools.items()]
+        self._input_sig = tuple(
+            [self._sig[key] for key in ("cv.part_present", "mc.door_open", "mc.door_closed",
+                                        "mc.clamp_open", "mc.clamp_closed", "mc.part_present",
+                                        "mc.spindle_running", "pal.present")]
+            + self._slot_sig + [sig for _, _, grasp, opened, _ in self._tool_sig
+                                for sig in (grasp, opened)])
+        self._part_body_ids = [int(b) for b in c.part_bodies]   # pool index -> MuJoCo body
+        ids = self._part_body_ids
+        self._part_rows = (slice(ids[0], ids[-1] + 1)
+                           if ids and ids == list(range(ids[0], ids[0] + len(ids))) else None)
         # Fixture and pallet slots are fixed to the world in every layout (static bodies): their
         # positions are read once; a moving one would be read every scan.
         sites = [c.fixture_site, *np.asarray(c.slot_sites).tolist()]
@@ -182,31 +194,26 @@ class Plant(PartFlow):
 
     def read_inputs(self, img) -> None:
         """Sample every sensor into the input image."""
-        s, c, k = self.sensordata.tolist(), self.cmap, self._sig
+        s, c = self.sensordata.tolist(), self.cmap
         eye = s[c.eye_adr]
-        if self._eye_clear > 0:
-            img[k["cv.part_present"]] = 0.0 <= eye < EYE_BLOCKED_FRACTION * self._eye_clear
-        else:
-            img[k["cv.part_present"]] = eye >= 0.0
         door = s[c.door_pos_adr]
-        img[k["mc.door_open"]] = door >= self._door_open_at
-        img[k["mc.door_closed"]] = door <= self._door_closed_at
         clamp = s[c.clamp_pos_adr]
-        img[k["mc.clamp_open"]] = clamp <= self._clamp_open_at
-        img[k["mc.clamp_closed"]] = bool(self._clamp_closed(clamp))
-        present = PRESENCE_FRACTION * self._weight_n
-        img[k["mc.part_present"]] = s[c.fixture_touch_adr] > present
-        img[k["mc.spindle_running"]] = abs(s[c.spindle_vel_adr]) > SPINDLE_RUNNING_RAD_S
-        img[k["pal.present"]] = self._swap_until is None
-        for name, seen in zip(self._slot_sig, self._slot_eyes.read()):
-            img[name] = seen
+        # In the order of `_input_sig` (the order of the image's change records).
+        values = [0.0 <= eye < self._eye_blocked_at if self._eye_clear > 0 else eye >= 0.0,
+                  door >= self._door_open_at, door <= self._door_closed_at,
+                  clamp <= self._clamp_open_at, bool(self._clamp_closed(clamp)),
+                  s[c.fixture_touch_adr] > self._present_n,
+                  abs(s[c.spindle_vel_adr]) > SPINDLE_RUNNING_RAD_S,
+                  self._swap_until is None]
+        values += self._slot_eyes.read()
         ctrl = self.ctrl
-        for name, tool, grasp_sig, open_sig, _ in self._tool_sig:
-            img[grasp_sig] = self._held[name] is not None
+        for name, tool, _, _, _ in self._tool_sig:
+            values.append(self._held[name] is not None)
             if tool.vacuum:
-                img[open_sig] = bool(ctrl[tool.actuator] <= tool.ctrl_open + 1e-9)
+                values.append(bool(ctrl[tool.actuator] <= tool.ctrl_open + 1e-9))
             else:
-                img[open_sig] = s[tool.position_adr] >= self._finger_open_at[name]
+                values.append(s[tool.position_adr] >= self._finger_open_at[name])
+        img.assign(self._input_sig, values)
 
     def _clamp_closed(self, clamp: float) -> bool:
         """The clamp switch: the jaw has travelled to the part (or its closed end) and stopped."""

@@ -31,6 +31,8 @@ STILL_VEL_TOL = 1e-4
 # Steady (rad/s^2 or m/s^2): over a 10 ms scan this changes a velocity by < 1e-5.
 STILL_ACC_TOL = 1e-3
 
+_max = np.maximum.reduce   # what ndarray.max calls, without its Python wrapper
+
 
 class Quiescence:
     """The loop's quiescence test and coasting; see the module docstring."""
@@ -45,12 +47,19 @@ class Quiescence:
         jnt = int(m.actuator_trnid[c.spindle_act, 0])
         self._sp_dof = int(m.jnt_dofadr[jnt])
         self._sp_qadr = int(m.jnt_qposadr[jnt])
-        others = np.ones(m.nv, dtype=bool)
-        others[self._sp_dof] = False
-        self._others = others
         self._dof_tree = np.asarray(m.dof_treeid)
         self._belt = int(c.belt_geom)
         self._robot_act = np.asarray(c.robot_act)
+        self._robot_ctrl = getattr(plant, "_ctrl_view", None)   # None: not contiguous in ctrl
+        # Views into MjData / MjModel, valid for their life (the buffers are never reallocated):
+        # each attribute access costs ~1 us, each of them is read every scan.
+        self._watched = (d.qpos, d.qvel, d.ctrl, d.eq_active, m.geom_surfacevel[self._belt])
+        self._floats = tuple(a for a in self._watched if a.dtype.kind == "f")
+        self._qvel, self._qacc, self._tree_awake = d.qvel, d.qacc, d.tree_awake
+        self._vbuf = np.empty(m.nv)
+        self._awake_key = b""            # tree_awake bytes the awake dof list was made for
+        self._awake_dofs = np.zeros(0, dtype=np.intp)
+        self._abuf = np.empty(0)
         self._armed = False
         self._snap: tuple[Any, ...] = ()
         self.skipped_s = 0.0       # simulated time coasted, s
@@ -60,36 +69,64 @@ class Quiescence:
         """Snapshot the state the scan may change (only when no trajectory is active)."""
         self._armed = not self.motion.moving
         if self._armed:
-            d = self.d
-            self._snap = (len(img.changes), d.qpos.copy(), d.qvel.copy(), d.ctrl.copy(),
-                          d.eq_active.copy(), self.m.geom_surfacevel[self._belt].copy())
+            self._snap = (len(img.changes), [a.tobytes() for a in self._watched])
 
     def after_scan(self, img: Any) -> bool:
         """Whether the next scan period may coast (see the module docstring)."""
         if not self._armed or self.motion.moving or self.plant._dropped:
             return False
-        d = self.d
-        n, qpos, qvel, ctrl, eq, belt = self._snap
-        if len(img.changes) != n:
-            return False
-        if not (np.array_equal(d.ctrl, ctrl) and np.array_equal(d.qpos, qpos)
-                and np.array_equal(d.qvel, qvel) and np.array_equal(d.eq_active, eq)
-                and np.array_equal(self.m.geom_surfacevel[self._belt], belt)):
+        n, before = self._snap
+        if len(img.changes) != n or not self._unchanged(before):
             return False
         return self.still()
 
+    def _unchanged(self, before: list[bytes]) -> bool:
+        """`np.array_equal(now, before)` for every watched array, without its ~3 us each.
+
+        Equal bytes are equal values unless an element is NaN (NaN != NaN); `x @ x` is NaN
+        exactly when x holds a NaN (a sum of squares cannot make one from finite or inf values).
+        Differing bytes may still be equal values (-0.0 == 0.0): those take numpy's path.
+        """
+        for a, b in zip(self._watched, before):
+            if a.tobytes() != b:
+                if not np.array_equal(a, np.frombuffer(b, dtype=a.dtype)):
+                    return False
+        for a in self._floats:
+            x = float(a @ a)
+            if x != x:
+                return False
+        return True
+
     def still(self) -> bool:
         """Every dof at rest within tolerance; the spindle at a steady speed."""
-        d, others = self.d, self._others
-        if float(np.max(np.abs(d.qvel[others]))) >= self.vel_tol:
+        # max |qvel| over all dofs but the spindle: with the spindle's entry set to 0 the maximum
+        # is the same (|v| >= 0, NaN propagates as in np.max), without a fancy-indexed copy.
+        v = np.abs(self._qvel, out=self._vbuf)
+        v[self._sp_dof] = 0.0
+        if float(_max(v)) >= self.vel_tol:
             return False
         # Sleeping trees keep a stale qacc (e.g. gravity) and are still by definition.
-        awake = d.tree_awake[self._dof_tree] != 0
-        return not awake.any() or float(np.max(np.abs(d.qacc[awake]))) < self.acc_tol
+        awake = self._awake()
+        if awake.size == 0:
+            return True
+        a = np.abs(self._qacc.take(awake, out=self._abuf), out=self._abuf)
+        return float(_max(a)) < self.acc_tol
+
+    def _awake(self) -> np.ndarray:
+        """Indices of the dofs of awake trees (remade only when `tree_awake` changed)."""
+        key = self._tree_awake.tobytes()
+        if key != self._awake_key:
+            self._awake_key = key
+            self._awake_dofs = np.flatnonzero(self._tree_awake[self._dof_tree] != 0)
+            self._abuf = np.empty(self._awake_dofs.size)
+        return self._awake_dofs
 
     def same_setpoint(self, q_sp: np.ndarray) -> bool:
         """The servo's new setpoint equals the robot's actuator command (the arm stays held)."""
-        return bool(np.array_equal(self.d.ctrl[self._robot_act], q_sp))
+        held = self._robot_ctrl
+        if held is None:
+            held = self.d.ctrl[self._robot_act]
+        return bool(np.array_equal(held, q_sp))
 
     def coast(self, k: int) -> None:
         """Advance the clock by k timesteps without physics; the spindle turns at its speed."""
