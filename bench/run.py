@@ -10,9 +10,10 @@ For the default scenario and the double-gripper one, in one process:
   robot servo), signal exchange (plant inputs/outputs, part accounting, io blocks, contact watch),
   recording and the loop itself;
 - the ratio of the full loop to raw mj_step on the same model with the same state: a second run
-  (replay) copies the state before every physics call into a shadow MjData (untimed) and times
-  mj_step on the copy; the real run then steps the original, so the timed steps start from exactly
-  the loop's states and controls;
+  (replay) copies the state before every physics call into a shadow MjData and times mj_step on
+  the copy; the real run then steps the original, so the timed steps start from exactly the loop's
+  states and controls; the loop's own time is that run's wall time less the copies and the raw
+  steps, over the same simulated slice;
 - the cost as the work grows: the layout has one machine, so 1/2/4 machines cannot be measured
   (said so in the output); instead 10, 50 and 200 parts in the system (a part pool of that size,
   arrivals every 2 s and a belt queue of that size: the belt fills up to what it holds, the rest
@@ -105,21 +106,29 @@ def _replay(name: str, sim_s: float) -> dict[str, Any]:
     cell = build_cell(sc)
     m, sim = cell.plant.m, cell.sim
     shadow = mujoco.MjData(m)
-    raw = [0.0]
+    raw, copy = [0.0], [0.0]
     clock = time.perf_counter
 
     def step(model: mujoco.MjModel, data: mujoco.MjData, nstep: int = 1) -> None:
+        w0 = clock()
         mujoco.mj_copyData(shadow, model, data)
-        w = clock()
+        w1 = clock()
         mujoco.mj_step(model, shadow, nstep=nstep)
-        raw[0] += clock() - w
+        w2 = clock()
+        copy[0] += w1 - w0
+        raw[0] += w2 - w1
         mujoco.mj_step(model, data, nstep=nstep)
 
     sim.step_fn = step
+    w = clock()
     sim.advance(sim_s)
+    wall = clock() - w
     same = bool((shadow.qpos == cell.plant.d.qpos).all())
+    # The loop's own run of the same steps: everything but the shadow's copy and raw step.
+    loop_s = wall - copy[0] - raw[0]
     return {"sim_s": sim.t, "raw_mj_step_s": raw[0], "steps": sim.steps,
-            "raw_us_per_step": raw[0] / max(sim.steps, 1) * 1e6, "last_state_identical": same}
+            "raw_us_per_step": raw[0] / max(sim.steps, 1) * 1e6, "last_state_identical": same,
+            "loop_s": loop_s, "loop_over_raw": loop_s / raw[0] if raw[0] > 0 else None}
 
 
 def _sweep_task(seed: int, sim_s: float) -> float:
@@ -193,9 +202,10 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     for name in SCENARIOS:
         r = _run(name, slice_s)
         rep = _replay(name, min(args.replay_s, slice_s))
-        loop_s_per_sim_s = r["wall_s"] / r["sim_s"]
         r["replay"] = rep
-        r["loop_over_raw"] = loop_s_per_sim_s / (rep["raw_mj_step_s"] / rep["sim_s"])
+        # Full loop (physics, controllers, signals) against raw mj_step over the same steps
+        # from the same states, both timed in the replay run.
+        r["loop_over_raw"] = rep["loop_over_raw"]
         r["shift_wall_s"] = SHIFT_S / r["rtf"]
         results["runs"].append(r)
     for n in args.parts:
