@@ -80,3 +80,37 @@ def test_coast_clock_matches_mj_step() -> None:
     assert d.time == ref.time
     assert d.qpos[q._sp_qadr] == pytest.approx(a0 + 80.0 * 7 * m.opt.timestep, rel=1e-12)
     assert q.skipped_steps == 7
+
+
+def test_spindle_gap_bound_holds_in_the_simulation() -> None:
+    """Where the spindle's |w'| first drops under `spindle_acc_tol` on a spin-up, the speed still
+    to gain (measured by running the physics on to steady state) is the stated gap, to 10 %."""
+    from cell.sim.quiescence import SPINDLE_GAP_RAD_S
+    cell = build_cell(scenario_with(load("robot_centred"), 0, 1.0, 1))
+    q, m = cell.sim.quiet, cell.plant.m
+    d = mujoco.MjData(m)
+    mujoco.mj_copyData(d, m, cell.plant.d)
+    act = cell.plant.cmap.spindle_act
+    d.ctrl[act] = m.actuator_ctrlrange[act, 1]
+    w_at = None
+    for _ in range(int(5.0 / m.opt.timestep)):
+        mujoco.mj_step(m, d)
+        if w_at is None and d.time > 0.1 and abs(d.qacc[q._sp_dof]) < q.spindle_acc_tol:
+            w_at = float(d.qvel[q._sp_dof])
+    w_end = float(d.qvel[q._sp_dof])
+    assert w_at is not None and abs(d.qacc[q._sp_dof]) < 1e-6   # settled by the end
+    assert abs(w_end - w_at) == pytest.approx(SPINDLE_GAP_RAD_S, rel=0.1)
+    assert q.spindle_acc_tol > q.acc_tol * 100   # the spindle coasts long before |w'| < acc_tol
+
+
+def test_spindle_tolerance_adds_coasting_with_the_same_events(runs: dict[str, dict]) -> None:
+    """Coasting only once the spindle is steady to acc_tol coasts less, and gives the same events
+    at the same scans as the default."""
+    sc = scenario_with(load("robot_centred"), 0, SIM_S, 1)
+    cell = build_cell(sc)
+    cell.sim.quiet.spindle_acc_tol = cell.sim.quiet.acc_tol
+    cell.sim.advance(SIM_S)
+    strict, fast = cell.sim.quiet.skipped_s, runs["skip"]["skipped_s"]
+    assert fast > strict + 1.0   # about 0.7 s more per spin-up
+    ev = [(e["t"], e["kind"], e["detail"]) for e in cell.events]
+    assert ev == [(e["t"], e["kind"], e["detail"]) for e in runs["skip"]["events"]]

@@ -8,7 +8,8 @@ when, over the scan just run,
   bit-identical before and after the scan: no release, park, weld, belt or actuator command);
 - no dropped part is falling;
 - every degree of freedom is still: |qvel| below `vel_tol` (rad/s or m/s) and |qacc| below
-  `acc_tol`, except the spindle, which turns at a steady speed (|qacc| below `acc_tol`).
+  `acc_tol`, except the spindle, which turns at a steady speed: within `SPINDLE_GAP_RAD_S` of
+  the speed its servo settles at (below).
 Then MuJoCo is not stepped for that period: the clock advances by the same additions of the
 timestep that `mj_step` makes, the spindle angle by qvel * dt (its angle is observed by nothing;
 the speed switch reads its velocity), every other state stays as it is (sleeping parts stay
@@ -17,12 +18,26 @@ every timer, timeout, accumulator and scheduled event (machine cycle end, arriva
 events, pallet swap, part machining time) is met at the same scan as without skipping: the first
 scan that changes anything ends the coast and the physics resumes from the held state. What is
 not reproduced is the sub-tolerance settling (below `vel_tol`) the skipped steps would have made.
+
+The spindle. Its tree is one hinge with no contact, driven by a velocity servo: below the servo's
+force limit M w' = c (w_cmd - w), with M its inertia and c the servo gain plus joint damping, so
+its speed approaches the command with time constant tau = M / c and the gap still to close is
+exactly |w'| tau. Coasting holds the speed where it is, at most that gap short of where physics
+would take it. Nothing observes the spindle but its speed switch, far above and below the gap, and
+the gap decays by the same exp(-t / tau) once physics resumes; at the next stop the deceleration
+through the switch's threshold w_th is at least w_th / tau, so the switch moves by at most
+gap * tau / w_th (under 0.1 ms for the 50 rad/s switch and the 0.05 rad/s gap of arm-cell
+spindles: 8000 rpm, tau 0.12 s), far inside a physics step: an edge that falls that close to a
+scan boundary may land one scan away (seen once, in scenarios/fault_machine.toml: a spin-up after
+a fault 5 us earlier). Waiting for |w'| < `acc_tol` instead would keep the physics running
+through the last 0.7 s of every spin-up.
 """
 
 from __future__ import annotations
 
 from typing import Any
 
+import mujoco
 import numpy as np
 
 # A still joint (rad/s or m/s): the servo-held arm settles to ~1e-6 rad/s at rest; moving joints of
@@ -30,6 +45,9 @@ import numpy as np
 STILL_VEL_TOL = 1e-4
 # Steady (rad/s^2 or m/s^2): over a 10 ms scan this changes a velocity by < 1e-5.
 STILL_ACC_TOL = 1e-3
+# The spindle counts as steady this close to the speed its servo settles at, rad/s (module
+# docstring): 6e-6 of 8000 rpm.
+SPINDLE_GAP_RAD_S = 0.05
 
 _max = np.maximum.reduce   # what ndarray.max calls, without its Python wrapper
 
@@ -47,6 +65,7 @@ class Quiescence:
         jnt = int(m.actuator_trnid[c.spindle_act, 0])
         self._sp_dof = int(m.jnt_dofadr[jnt])
         self._sp_qadr = int(m.jnt_qposadr[jnt])
+        self.spindle_acc_tol = self._spindle_acc_tol(c.spindle_act)
         self._dof_tree = np.asarray(m.dof_treeid)
         self._belt = int(c.belt_geom)
         self._robot_act = np.asarray(c.robot_act)
@@ -110,7 +129,32 @@ class Quiescence:
         if awake.size == 0:
             return True
         a = np.abs(self._qacc.take(awake, out=self._abuf), out=self._abuf)
+        if float(_max(a)) < self.acc_tol:
+            return True
+        # Only the spindle may be above acc_tol: within its gap of its settled speed.
+        sp = abs(float(self._qacc[self._sp_dof]))
+        if not sp < self.spindle_acc_tol:
+            return False
+        a[self._sp_pos(awake)] = 0.0
         return float(_max(a)) < self.acc_tol
+
+    def _sp_pos(self, awake: np.ndarray) -> int:
+        """Position of the spindle's dof in the awake dof list (the spindle never sleeps)."""
+        return int(np.searchsorted(awake, self._sp_dof))
+
+    def _spindle_acc_tol(self, act: int) -> float:
+        """|w'| (rad/s^2) at which the spindle is SPINDLE_GAP_RAD_S from its settled speed:
+        gap / tau, tau = M / c (module docstring). Without a velocity feedback (c <= 0) the
+        spindle has no settled speed to be near: then it must be steady like any dof."""
+        m, d, dof = self.m, self.d, self._sp_dof
+        c = float(m.dof_damping[dof]) - float(m.actuator_biasprm[act, 2])
+        e, col = np.zeros(m.nv), np.zeros(m.nv)
+        e[dof] = 1.0
+        mujoco.mj_mulM(m, d, col, e)     # column dof of the joint-space inertia (plant is forward)
+        M = float(col[dof])
+        if c <= 0.0 or M <= 0.0 or m.dof_frictionloss[dof] > 0.0:
+            return self.acc_tol
+        return max(self.acc_tol, SPINDLE_GAP_RAD_S * c / M)
 
     def _awake(self) -> np.ndarray:
         """Indices of the dofs of awake trees (remade only when `tree_awake` changed)."""
