@@ -18,7 +18,8 @@ For the default scenario and the double-gripper one, in one process:
   (said so in the output); instead 10, 50 and 200 parts in the system (a part pool of that size,
   arrivals every 2 s and a belt queue of that size: the belt fills up to what it holds, the rest
   waits in the store asleep);
-- sweep scaling: the same set of short runs (different seeds) with 1 and 2 worker processes.
+- sweep scaling: the same set of short runs (different seeds) with 1 and 2 worker processes,
+  timed in alternation a few times (`--sweep-reps`); the speed-up is the median pair's.
 - the simulated time coasted without physics by quiescent-time skipping (cell.sim.quiescence,
   the scenario's `run.skip_quiescent`; `--no-skip` turns it off for every run to compare); the
   coasting's own cost is counted under physics.
@@ -175,9 +176,10 @@ def _table(results: dict[str, Any]) -> None:
     con.print(s)
     con.print(results["machines_note"])
     sc = results["scaling"]
-    con.print(f"sweep of {sc['runs']} runs x {sc['sim_s']:g} s: 1 worker {sc['wall_1_s']:.1f} s, "
-              f"2 workers {sc['wall_2_s']:.1f} s: {sc['speedup']:.2f}x "
-              f"(load average at start {sc['loadavg']:.2f})")
+    each = ", ".join(f"{a:.1f}/{b:.1f} s" for a, b in zip(sc["wall_1_s"], sc["wall_2_s"]))
+    con.print(f"sweep of {sc['runs']} runs x {sc['sim_s']:g} s, 1/2 workers: {each}: median "
+              f"{sc['speedup']:.2f}x (of {', '.join(f'{r:.2f}' for r in sc['speedups'])}; load "
+              f"average at start {sc['loadavg']:.2f})")
 
 
 def main(argv: list[str] | None = None) -> dict[str, Any]:
@@ -188,6 +190,7 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     ap.add_argument("--parts", type=int, nargs="*", default=[10, 50, 200])
     ap.add_argument("--sweep-s", type=float, default=60.0, help="simulated seconds per sweep run")
     ap.add_argument("--sweep-runs", type=int, default=4)
+    ap.add_argument("--sweep-reps", type=int, default=3, help="alternating 1/2-worker timings")
     ap.add_argument("--no-skip", action="store_true", help="run.skip_quiescent = false everywhere")
     ap.add_argument("--json", type=Path, default=ROOT / "bench" / "results" / "run.json")
     args = ap.parse_args(argv)
@@ -217,10 +220,18 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
                                 "centre (cell.layout); the part sweep above grows the work instead.")
     seeds = list(range(1, args.sweep_runs + 1))
     load_avg = os.getloadavg()[0]   # other processes on the machine share the cores
-    w1 = _sweep(1, seeds, args.sweep_s)
-    w2 = _sweep(2, seeds, args.sweep_s)
-    results["scaling"] = {"runs": len(seeds), "sim_s": args.sweep_s, "wall_1_s": w1, "wall_2_s": w2,
-                          "speedup": w1 / w2, "loadavg": load_avg}
+    # The cores' speed drifts on this kind of machine (a virtual one: +-20 % within a minute), so
+    # 1 and 2 workers are timed in alternation and the speed-up is the median of the pairs.
+    pairs = []
+    for _ in range(args.sweep_reps):
+        w1 = _sweep(1, seeds, args.sweep_s)
+        w2 = _sweep(2, seeds, args.sweep_s)
+        pairs.append((w1, w2))
+    ratios = sorted(w1 / w2 for w1, w2 in pairs)
+    results["scaling"] = {"runs": len(seeds), "sim_s": args.sweep_s,
+                          "wall_1_s": [w1 for w1, _ in pairs], "wall_2_s": [w2 for _, w2 in pairs],
+                          "speedups": [w1 / w2 for w1, w2 in pairs],
+                          "speedup": ratios[len(ratios) // 2], "loadavg": load_avg}
     _table(results)
     args.json.parent.mkdir(parents=True, exist_ok=True)
     args.json.write_text(json.dumps(results, indent=2))
