@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import importlib.util
 import json
+import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -14,6 +15,7 @@ def _bench():
     spec = importlib.util.spec_from_file_location("bench_run", ROOT / "bench" / "run.py")
     mod = importlib.util.module_from_spec(spec)
     assert spec.loader is not None
+    sys.modules["bench_run"] = mod   # the sweep's workers unpickle its task function by name
     spec.loader.exec_module(mod)
     return mod
 
