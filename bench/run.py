@@ -1,11 +1,12 @@
 """Simulation speed of the cell: real-time factor, where the wall time goes, scaling (issue 6).
 
-    /tmp/venv/bin/python bench/run.py [--slice-s 600] [--shift] [--replay-s 120]
-                                      [--parts 10 50 200] [--sweep-s 60] [--no-skip] [--json PATH]
+    python bench/run.py [--slice-s 600] [--scenarios ...] [--replay-s 120] [--parts 10 50 200]
+                        [--sweep-s 60] [--sweep-reps 3] [--no-skip] [--json PATH]
 
 For the default scenario and the double-gripper one, in one process:
-- the real-time factor over a slice of simulated time (default 600 s), extrapolated to an 8-hour
-  shift (28,800 s); `--shift` simulates the whole shift instead;
+- the real-time factor over a whole 8-hour shift (28,800 s simulated; about 20 and 40 min of
+  wall time here, with a progress bar), or over a slice of `--slice-s` seconds extrapolated to
+  the shift;
 - the wall-time split of that run between physics (mj_step), controllers (logic blocks and the
   robot servo), signal exchange (plant inputs/outputs, part accounting, io blocks, contact watch),
   recording and the loop itself;
@@ -29,6 +30,7 @@ Prints a rich table and writes bench/results/run.json. Nothing here asserts on w
 from __future__ import annotations
 
 import argparse
+import contextlib
 import dataclasses
 import json
 import multiprocessing as mp
@@ -36,9 +38,10 @@ import os
 import platform
 import time
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable, Iterator
 
 import mujoco
+from rich.console import Console
 
 from cell.runner import build_cell, scenario_with
 from cell.scenario import load
@@ -50,6 +53,7 @@ SWEEP_ARRIVAL_PERIOD_S = 2.0           # faster than any cycle: the belt queue f
 TARGET_RTF = 480.0                     # issue 6: a shift in at most 60 s
 TARGET_OVERHEAD = 0.15                 # issue 6: loop at most 15 % over raw mj_step
 TARGET_SCALING = 1.9                   # issue 6: 1 -> 2 workers
+PROGRESS_CHUNK_S = 60.0               # simulated seconds between progress updates
 SKIP = {"off": False}                  # --no-skip: run.skip_quiescent = false in every run
 
 
@@ -59,6 +63,18 @@ def _scenario(name: str, sim_s: float, seed: int):
     if SKIP["off"]:
         sc = dataclasses.replace(sc, run=dataclasses.replace(sc.run, skip_quiescent=False))
     return sc
+
+
+@contextlib.contextmanager
+def _progress(label: str, total_s: float) -> Iterator[Callable[[float], None]]:
+    """A progress bar on stderr for runs longer than a few chunks (simulated seconds done)."""
+    if total_s <= 5 * PROGRESS_CHUNK_S:
+        yield lambda t: None
+        return
+    from rich.progress import Progress
+    with Progress(transient=True, console=Console(stderr=True)) as bar:
+        task = bar.add_task(label, total=total_s)
+        yield lambda t: bar.update(task, completed=t)
 
 
 def _run(name: str, sim_s: float, seed: int = 1, **changes: Any) -> dict[str, Any]:
@@ -79,7 +95,12 @@ def _run(name: str, sim_s: float, seed: int = 1, **changes: Any) -> dict[str, An
 
     sim.on_scan = count
     w0, c0 = time.perf_counter(), time.process_time()
-    sim.advance(sim_s)
+    with _progress(f"{name} {sim_s:g} s", sim_s) as advance:
+        t = 0.0
+        while t < sim_s - 1e-9:   # whole minutes of simulated time, then the rest
+            t = min(sim_s, t + PROGRESS_CHUNK_S)
+            sim.advance(t)
+            advance(sim.t)
     wall, cpu = time.perf_counter() - w0, time.process_time() - c0
     hooks = sim.wall_hooks_s
     loop = wall - sim.wall_physics_s - sim.wall_io_s - sim.wall_controllers_s - sim.wall_record_s - hooks
@@ -147,7 +168,6 @@ def _sweep(workers: int, seeds: list[int], sim_s: float) -> float:
 
 
 def _table(results: dict[str, Any]) -> None:
-    from rich.console import Console
     from rich.table import Table
     con = Console(width=150)
     t = Table(title=f"workcell speed ({results['machine']['cpus']} cpus, slice {results['slice_s']:g} s)")
@@ -184,8 +204,12 @@ def _table(results: dict[str, Any]) -> None:
 
 def main(argv: list[str] | None = None) -> dict[str, Any]:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--slice-s", type=float, default=600.0, help="simulated seconds per scenario")
-    ap.add_argument("--shift", action="store_true", help="simulate the whole 8-hour shift")
+    ap.add_argument("--slice-s", type=float, default=None,
+                    help="simulate this many seconds per scenario and extrapolate to the shift "
+                         "(default: the whole 8-hour shift)")
+    ap.add_argument("--shift", action="store_true", help="simulate the whole 8-hour shift "
+                    "(the default; overrides --slice-s)")
+    ap.add_argument("--scenarios", nargs="*", default=list(SCENARIOS))
     ap.add_argument("--replay-s", type=float, default=120.0, help="slice of the raw mj_step replay")
     ap.add_argument("--parts", type=int, nargs="*", default=[10, 50, 200])
     ap.add_argument("--sweep-s", type=float, default=60.0, help="simulated seconds per sweep run")
@@ -195,14 +219,15 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     ap.add_argument("--json", type=Path, default=ROOT / "bench" / "results" / "run.json")
     args = ap.parse_args(argv)
     SKIP["off"] = args.no_skip
-    slice_s = SHIFT_S if args.shift else args.slice_s
+    whole = args.shift or args.slice_s is None
+    slice_s = SHIFT_S if whole else args.slice_s
     results: dict[str, Any] = {
         "machine": {"cpus": os.cpu_count(), "python": platform.python_version(),
                     "mujoco": mujoco.__version__, "platform": platform.platform()},
-        "slice_s": slice_s, "extrapolated": not args.shift, "skip_quiescent": not args.no_skip,
+        "slice_s": slice_s, "extrapolated": not whole, "skip_quiescent": not args.no_skip,
         "targets": {"rtf": TARGET_RTF, "loop_overhead": TARGET_OVERHEAD, "scaling": TARGET_SCALING},
         "runs": [], "parts_sweep": []}
-    for name in SCENARIOS:
+    for name in args.scenarios:
         r = _run(name, slice_s)
         rep = _replay(name, min(args.replay_s, slice_s))
         r["replay"] = rep
