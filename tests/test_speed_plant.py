@@ -171,7 +171,7 @@ def test_contact_watch_equals_full_check() -> None:
     log = []
     plant = types.SimpleNamespace(d=d, m=m, log=lambda t, level, kind, detail: log.append(detail))
     sim = types.SimpleNamespace(plant=plant, _watch_mask=mask, _watch_names=names,
-                                contacts=Contacts(),
+                                contacts=Contacts(), _contacts_checked=None,
                                 _robot_pair=np.array([[a != b and 0 not in (a, b) and
                                                        "robot" in (names.get(a), names.get(b))
                                                        for b in range(6)] for a in range(6)]))

@@ -79,6 +79,7 @@ class Simulation:
         self.on_scan = on_scan
         self.io_blocks: list[PlantIO] = list(io_blocks or [])
         self.contacts = Contacts()
+        self._contacts_checked: bytes | None = None   # contact geom pairs at the last check
         self._watch_mask, self._watch_names = watch if watch else (None, {})
         n_groups = int(self._watch_mask.max()) + 1 if self._watch_mask is not None else 1
         ids = range(n_groups)
@@ -143,7 +144,7 @@ class Simulation:
         # The same geom pairs as at the last check (a coasted period, sleeping parts): every
         # robot pair among them was noted then, and a noted pair is never news again.
         key = geoms.tobytes()
-        if key == getattr(self, "_contacts_checked", None):
+        if key == self._contacts_checked:
             return
         self._contacts_checked = key
         groups = self._watch_mask[geoms]
