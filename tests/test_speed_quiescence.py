@@ -114,3 +114,23 @@ def test_spindle_tolerance_adds_coasting_with_the_same_events(runs: dict[str, di
     assert fast > strict + 1.0   # about 0.7 s more per spin-up
     ev = [(e["t"], e["kind"], e["detail"]) for e in cell.events]
     assert ev == [(e["t"], e["kind"], e["detail"]) for e in runs["skip"]["events"]]
+
+
+@pytest.mark.parametrize("name, sim_s", [("fault_machine", 60.0), ("safety_intrusion", 40.0)])
+def test_skipping_keeps_events_in_fault_and_safety_cells(name: str, sim_s: float) -> None:
+    """A machine fault (the spindle stops and restarts) and an intrusion (stop, reset): the same
+    events within one scan with and without coasting."""
+    out = {}
+    for skip in (True, False):
+        sc = scenario_with(load(name), 0, sim_s, 1)
+        sc = dataclasses.replace(sc, run=dataclasses.replace(sc.run, skip_quiescent=skip))
+        cell = build_cell(sc)
+        cell.sim.advance(sim_s)
+        out[skip] = (list(cell.events), cell.plant.ledger.counts(),
+                     cell.sim.quiet.skipped_s if cell.sim.quiet else 0.0)
+    (ev_s, counts_s, skipped), (ev_r, counts_r, _) = out[True], out[False]
+    assert skipped > 1.0
+    assert counts_s == counts_r
+    assert [(e["kind"], e["detail"]) for e in ev_s] == [(e["kind"], e["detail"]) for e in ev_r]
+    dt = np.array([e["t"] for e in ev_s]) - np.array([e["t"] for e in ev_r])
+    assert np.all(np.abs(dt) <= sc.run.scan_s + 1e-9)
