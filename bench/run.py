@@ -24,7 +24,8 @@ For the default scenario and the double-gripper one, in one process:
 - the simulated time coasted without physics by quiescent-time skipping (cell.sim.quiescence,
   the scenario's `run.skip_quiescent`; `--no-skip` turns it off for every run to compare); the
   coasting's own cost is counted under physics.
-Prints a rich table and writes bench/results/run.json. Nothing here asserts on wall time.
+Prints a rich table, writes bench/results/run.json and the same figures as a picture next to it
+(run.png). Nothing here asserts on wall time.
 """
 
 from __future__ import annotations
@@ -202,6 +203,51 @@ def _table(results: dict[str, Any]) -> None:
               f"average at start {sc['loadavg']:.2f})")
 
 
+def _picture(results: dict[str, Any], path: Path) -> None:
+    """The results as a PNG: per scenario, wall seconds per simulated minute split by where they
+    go, against raw mj_step; and the cost per simulated minute as the parts in the system grow."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4.2), width_ratios=(1.3, 1))
+    parts = ("physics", "controllers", "signals", "recording", "loop")
+    colours = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:gray")
+    runs = results["runs"]
+    names = [r["scenario"] for r in runs]
+    bottom = [0.0] * len(runs)
+    for key, colour in zip(parts, colours):
+        vals = [60.0 * r["split_s"][key] / r["sim_s"] for r in runs]
+        ax.bar(names, vals, bottom=bottom, color=colour, label=key)
+        bottom = [b + v for b, v in zip(bottom, vals)]
+    # Raw mj_step for the same work: the bar over the loop/raw ratio timed on the same steps.
+    raw = [top / r["loop_over_raw"] for r, top in zip(runs, bottom)]
+    ax.scatter(names, raw, marker="_", s=900, color="black", zorder=3,
+               label="raw mj_step, same steps")
+    for x, (r, top) in enumerate(zip(runs, bottom)):
+        ax.annotate(f"RTF {r['rtf']:.0f}", (x, top), ha="center", va="bottom")
+    target = 60.0 / results["targets"]["rtf"]
+    ax.axhline(target, color="tab:purple", ls="--", lw=1, label=f"target (RTF {results['targets']['rtf']:g})")
+    ax.set_ylabel("wall s per simulated minute")
+    ax.set_title(f"where the time goes ({'shift' if not results['extrapolated'] else 'slice'} of "
+                 f"{results['slice_s']:g} s)")
+    ax.legend(fontsize=8, loc="upper left")
+    sweep = results["parts_sweep"]
+    if sweep:
+        n = [r["parts"] for r in sweep]
+        bx.plot(n, [60.0 / r["rtf"] for r in sweep], "o-", label="whole loop")
+        bx.plot(n, [60.0 * r["split_s"]["physics"] / r["sim_s"] for r in sweep], "s--",
+                label="physics")
+        bx.set_xscale("log")
+        bx.set_xticks(n, [str(k) for k in n])
+        bx.legend(fontsize=8)
+    bx.set_xlabel("parts in the system (belt queue, arrivals every 2 s)")
+    bx.set_ylabel("wall s per simulated minute")
+    bx.set_title("cost as the work grows")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def main(argv: list[str] | None = None) -> dict[str, Any]:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--slice-s", type=float, default=None,
@@ -260,6 +306,7 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     _table(results)
     args.json.parent.mkdir(parents=True, exist_ok=True)
     args.json.write_text(json.dumps(results, indent=2))
+    _picture(results, args.json.with_suffix(".png"))
     return results
 
 

@@ -36,3 +36,4 @@ def test_bench_writes_every_figure(tmp_path: Path) -> None:
     sc = res["scaling"]
     assert len(sc["speedups"]) == 1 and sc["speedup"] == sc["speedups"][0] > 0.0
     assert "not measured" in res["machines_note"]
+    assert out.with_suffix(".png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
