@@ -46,18 +46,6 @@ ZONE_Q_TOL_RAD = 1e-6
 ZONE_MARGIN_ROUNDING_M = 1e-9
 
 
-def _reach_bound_m(robot: DHRobot, offsets: np.ndarray) -> np.ndarray:
-    """Per joint i, an upper bound R_i (m) on the distance from its axis to the flange or a TCP.
-
-    Axis i is z of frame i-1 through that frame's origin; links i..n and the tool offset lead from
-    there to the point, each link displacing by sqrt(a^2 + d^2) <= |a| + |d|, so
-    R_i = sum_{j >= i} (|a_j| + |d_j|) + max |tool offset| in every configuration.
-    """
-    tool = float(np.max(np.linalg.norm(offsets, axis=1))) if len(offsets) else 0.0
-    lengths = np.array([abs(lk.a) + abs(lk.d) for lk in robot.links])
-    return np.cumsum(lengths[::-1])[::-1] + tool
-
-
 def _max_abs_diff(a: list[float], b: list[float]) -> float:
     """max_i |a_i - b_i| of two short lists of floats (the same IEEE operations as numpy's)."""
     return max(abs(x - y) for x, y in zip(a, b))
@@ -143,7 +131,7 @@ class RobotController:
         # every change of the measured joints beyond status_q_tol_rad.
         self.zone_bound = not robot._any_prismatic
         self._zone_margin_m = -np.inf
-        self._zone_reach_m = _reach_bound_m(robot, self.planner._tcp_offsets).tolist()
+        self._zone_reach_m = robot.axis_reach_bound_m(self.planner._tcp_offsets).tolist()
         self._q_home_list = self.q_home.tolist()
         self._home_q: list[float] | None = None     # joints the cached at_home flag is for
         self._home_flag = False
@@ -322,7 +310,7 @@ class RobotController:
         FK runs only when a flag could have changed. With the points computed at joints q0 at
         least `margin` (m) from every zone face (inside or out, measured per axis), a point at
         joints q has moved at most sum_i |q_i - q0_i| R_i (m), R_i bounding the distance of every
-        point from joint axis i (`_reach_bound_m`; integrated along the straight line from q0 to q
+        point from joint axis i (`DHRobot.axis_reach_bound_m`; integrated along the straight line from q0 to q
         in joint space): while that stays below the margin no
         point can have crossed a face, and the flags are those at q0, exactly.
         """

@@ -17,7 +17,7 @@ from cell.kinematics import arm6_robot
 from cell.kinematics.arm6 import load_arm6
 from cell.trajectory.piecewise import PiecewisePolynomial
 from cell.trajectory.timescale import PathTimeScaler
-from controllers.robot import RobotController, _reach_bound_m
+from controllers.robot import RobotController
 from controllers.robot_jobs import Job, Move
 
 ARM = load_arm6()
@@ -83,7 +83,7 @@ def test_zone_walks_cross_the_faces() -> None:
 def test_reach_bound_covers_real_displacements() -> None:
     """|p(q + e_i h) - p(q)| <= R_i |h| for the flange and the TCP, over random configurations."""
     offsets = np.array([[0.0, 0.0, 0.0], TOOL[:3, 3]])
-    R = _reach_bound_m(ROBOT, offsets)
+    R = ROBOT.axis_reach_bound_m(offsets)
     flange = ROBOT.with_tool(np.eye(4))
     rng = np.random.default_rng(3)
     worst = 0.0

@@ -111,6 +111,20 @@ class DHRobot:
         self._Q = np.stack([k1, k0], axis=1)
         self._length_scale = self._characteristic_length()
 
+    def axis_reach_bound_m(self, offsets: ArrayLike) -> NDArray[np.float64]:
+        """Per joint i, an upper bound R_i on the distance from its axis to any of the points
+        `offsets` (k, 3) given in frame n (e.g. the flange origin and the TCPs), any configuration.
+
+        Axis i is z of frame i-1 through that frame's origin; links i..n and the offset lead from
+        there to the point, each link displacing by sqrt(a^2 + d^2) <= |a| + |d|, so
+        R_i = sum_{j >= i} (|a_j| + |d_j|) + max |offset|. A point then moves at most
+        sum_i |dq_i| R_i when the (revolute) joints move by dq.
+        """
+        pts = np.asarray(offsets, dtype=float).reshape(-1, 3)
+        tool = float(np.max(np.linalg.norm(pts, axis=1))) if len(pts) else 0.0
+        lengths = np.array([abs(lk.a) + abs(lk.d) for lk in self.links])
+        return np.cumsum(lengths[::-1])[::-1] + tool
+
     # ----------------------------------------------------------------------------- copies
     def with_tool(self, tool: ArrayLike) -> DHRobot:
         """A copy with another tool transform (frame_n_T_tool)."""
