@@ -135,12 +135,11 @@ class Quiescence:
         sp = abs(float(self._qacc[self._sp_dof]))
         if not sp < self.spindle_acc_tol:
             return False
-        a[self._sp_pos(awake)] = 0.0
+        pos = int(np.searchsorted(awake, self._sp_dof))   # the spindle's place among them
+        if pos >= awake.size or awake[pos] != self._sp_dof:
+            return False      # the spindle sleeps: the unsteady dof is another one
+        a[pos] = 0.0
         return float(_max(a)) < self.acc_tol
-
-    def _sp_pos(self, awake: np.ndarray) -> int:
-        """Position of the spindle's dof in the awake dof list (the spindle never sleeps)."""
-        return int(np.searchsorted(awake, self._sp_dof))
 
     def _spindle_acc_tol(self, act: int) -> float:
         """|w'| (rad/s^2) at which the spindle is SPINDLE_GAP_RAD_S from its settled speed:
