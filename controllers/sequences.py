@@ -226,3 +226,12 @@ def table_for(variant: str) -> Table:
     if variant == "double":
         return DOUBLE
     raise ValueError(f"variant {variant!r} is not one of {VARIANTS}")
+
+
+# Robot jobs that go to one machine: with several machines each has its own, `<job>.<machine>`.
+MACHINE_JOBS: tuple[str, ...] = ("wait_machine", "load", "load_retract", "unload", "unload_retract")
+
+
+def machine_job(base: str, machine: str, n_machines: int) -> str:
+    """`base` for the only machine of a cell, `base.<machine>` when there are several."""
+    return base if n_machines == 1 else f"{base}.{machine}"
