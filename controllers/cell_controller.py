@@ -7,7 +7,10 @@ controller's handshake (`mc1.ready`, `mc1.cycle_running`, `mc1.cycle_complete`; 
 `mc1.cycle_start`, `mc1.clamp_req`, `mc1.unclamp_req`), the photo-eye `cv1.part_present` and
 the pallet's `pal1.present` / `pal1.slot<k>` / `pal1.swap`. It counts picks, loads, unloads and
 places (INT signals `cell.picks` ...) and tells the conveyor controller of each pick through the
-counter `cv1.parts_taken`. The sequences are in `controllers.sequences`; wait timeouts,
+counter `cv1.parts_taken`. With several machines (`CellConfig.machines`) it serves them in turn:
+the machine served, its *target*, is mirrored in `<cell>.target_machine`, and the machine-side
+conditions and actions read and write the target's signals (`controllers.sequences`). The
+sequences are in `controllers.sequences`; wait timeouts,
 plausibility checks, missed grasps and dropped parts in `controllers.cell_faults` (alarms
 `alarm.<name>`, the protective stop `r1.stop` after a drop).
 """
@@ -23,7 +26,7 @@ from controllers.cell_faults import FaultSupervisor
 from controllers.fault_config import FaultConfig
 from controllers.job_handshake import JobHandshake
 from controllers.pallet import PalletHandler
-from controllers.sequences import VARIANTS, required_jobs, table_for
+from controllers.sequences import VARIANTS, machine_job, required_jobs, table_for
 from controllers.statemachine import Action, Condition, StateMachine
 
 
@@ -39,8 +42,14 @@ class CellConfig:
     n_slots: int = 6
     name: str = "cell"
     faults: FaultConfig = field(default_factory=FaultConfig)
+    machines: tuple[str, ...] = ()   # several machines, served in this order; () = (machine,)
 
     def __post_init__(self) -> None:
+        if self.machines and self.machines[0] != self.machine:
+            raise ScenarioError(f"cell machines {self.machines!r} must start with machine "
+                                f"{self.machine!r}")
+        if len(set(self.all_machines)) != len(self.all_machines):
+            raise ScenarioError(f"cell machines {self.machines!r}: a name is used twice")
         if self.variant not in VARIANTS:
             raise ScenarioError(f"cell variant {self.variant!r} is not one of {VARIANTS}")
         if not isinstance(self.n_slots, int) or self.n_slots < 1:
@@ -56,9 +65,24 @@ class CellConfig:
         """The gripper that takes the finished part out of the machine."""
         return "gB" if self.variant == "double" else "gA"
 
+    @property
+    def all_machines(self) -> tuple[str, ...]:
+        """The machines the robot serves, in turn."""
+        return self.machines or (self.machine,)
+
     def required_jobs(self) -> tuple[str, ...]:
         """Robot jobs this cell controller starts."""
-        return required_jobs(self.variant, self.n_slots)
+        return required_jobs(self.variant, self.n_slots, self.all_machines)
+
+
+def _machine_signals(robot: str, m: str) -> dict[str, str]:
+    """The signals of machine `m` the cell controller uses, by role."""
+    return {"door_open": f"{m}.door_open", "mc_part": f"{m}.part_present",
+            "clamp_closed": f"{m}.clamp_closed", "clamp_open": f"{m}.clamp_open",
+            "ready": f"{m}.ready", "cycle_running": f"{m}.cycle_running",
+            "cycle_complete": f"{m}.cycle_complete", "cycle_start": f"{m}.cycle_start",
+            "clamp_req": f"{m}.clamp_req", "unclamp_req": f"{m}.unclamp_req",
+            "in_zone": f"{robot}.in_zone.{m}"}
 
 
 # Utilization category of the robot while the sequence waits at an interlock (see
@@ -75,33 +99,32 @@ class CellController:
 
     def __init__(self, config: CellConfig) -> None:
         self.config = c = config
-        r, m, cv, pal = c.robot, c.machine, c.conveyor, c.pallet
+        r, cv, pal = c.robot, c.conveyor, c.pallet
         self.jobs = JobHandshake(r)
         self.pallet = PalletHandler(pal, c.n_slots, self.jobs, f"{c.name}.pallet_state")
         self.picks = self.loads = self.unloads = self.places = 0
         self._slot_in_use = 0
         self._waiting_written = ""
         self._slot_written = 0
-        self._sig = {
-            "part_present": f"{cv}.part_present", "parts_taken": f"{cv}.parts_taken",
-            "door_open": f"{m}.door_open", "mc_part": f"{m}.part_present",
-            "clamp_closed": f"{m}.clamp_closed", "clamp_open": f"{m}.clamp_open",
-            "ready": f"{m}.ready", "cycle_running": f"{m}.cycle_running",
-            "cycle_complete": f"{m}.cycle_complete", "cycle_start": f"{m}.cycle_start",
-            "clamp_req": f"{m}.clamp_req", "unclamp_req": f"{m}.unclamp_req",
-            "in_zone": f"{r}.in_zone.{m}",
-        }
+        self._sig = {"part_present": f"{cv}.part_present", "parts_taken": f"{cv}.parts_taken"}
+        # Signal names of each machine; `self._m` is the target's (the machine served now).
+        self._machine_sig = tuple(_machine_signals(r, m) for m in c.all_machines)
+        self.target = 0
+        self._m = self._machine_sig[0]
+        self.target_signal = f"{c.name}.target_machine"
         self.state_signal = f"{c.name}.state"
         self.waiting_signal = f"{c.name}.waiting_for"
         self.count_signals = {k: f"{c.name}.{k}" for k in ("picks", "loads", "unloads", "places")}
         self.next_slot_signal = f"{c.name}.next_slot"
         conditions = self._conditions()
-        self.faults = FaultSupervisor(r, m, cv, c.grippers, c.variant, c.faults, self.jobs,
+        self.faults = FaultSupervisor(r, c.all_machines, cv, c.grippers, c.variant, c.faults,
+                                      self.jobs,
                                       tuple(n for n, x in conditions.items() if x.interlock))
         conditions.update({x.name: x for x in self.faults.conditions()})
         actions = self._actions()
         actions.update({x.name: x for x in self.faults.actions()})
-        self.sm = StateMachine(table_for(c.variant), conditions, actions, self.state_signal)
+        self.sm = StateMachine(table_for(c.variant, len(c.all_machines)), conditions, actions,
+                               self.state_signal)
         self.faults.sm = self.sm
 
     # --- signals -----------------------------------------------------------------------------
@@ -114,15 +137,21 @@ class CellController:
         image.declare(self.next_slot_signal, "INT", 0, "pallet slot to place on next")
         image.declare(f"{self.config.name}.pallet_state", "INT", "in_use", "pallet handling")
         image.declare(self._sig["parts_taken"], "INT", 0, "picks from the conveyor (counter)")
+        if len(self.config.all_machines) > 1:
+            image.declare(self.target_signal, "INT", self.config.machine,
+                          "the machine the robot serves now (in turn)")
         self.faults.declare(image)
 
     def signals(self) -> tuple[str, ...]:
         """Every signal this controller reads or writes (checked against the image at build)."""
         c = self.config
         grip = tuple(f"{c.robot}.{g}.{s}" for g in c.grippers for s in ("close", "grasp_ok", "open"))
-        return (*self.jobs.signals(), *grip, *self._sig.values(), *self.pallet.signals(),
-                self.state_signal, self.waiting_signal, *self.count_signals.values(),
-                self.next_slot_signal, *self.faults.signals())
+        machines = tuple(n for sig in self._machine_sig for n in sig.values())
+        target = (self.target_signal,) if len(c.all_machines) > 1 else ()
+        return (*self.jobs.signals(), *grip, *self._sig.values(), *machines,
+                *self.pallet.signals(), self.state_signal, self.waiting_signal,
+                *self.count_signals.values(), self.next_slot_signal, *target,
+                *self.faults.signals())
 
     # --- scan --------------------------------------------------------------------------------
     def scan(self, t: float, image: SignalImage) -> None:
@@ -163,39 +192,46 @@ class CellController:
 
     # --- conditions --------------------------------------------------------------------------
     def _conditions(self) -> dict[str, Condition]:
-        c, s = self.config, self._sig
+        c = self.config
         jobs = self.jobs
+        # Machine-side texts name the machine; with several, the target (`<machine>`).
+        mn = c.machine if len(c.all_machines) == 1 else "<machine>"
+        s = {**self._sig, **_machine_signals(c.robot, mn)}
 
         def sig(name: str) -> Callable[[SignalImage], bool]:
             return lambda img: img[name] is True
 
-        def not_sig(name: str) -> Callable[[SignalImage], bool]:
-            return lambda img: img[name] is False
+        # Conditions on the target machine look its signal names up when they are tested.
+        def m_sig(key: str) -> Callable[[SignalImage], bool]:
+            return lambda img: img[self._m[key]] is True
 
-        def both(a: str, b: str) -> Callable[[SignalImage], bool]:
-            return lambda img: img[a] is True and img[b] is True
+        def m_not(key: str) -> Callable[[SignalImage], bool]:
+            return lambda img: img[self._m[key]] is False
+
+        def m_both(a: str, b: str) -> Callable[[SignalImage], bool]:
+            return lambda img: img[self._m[a]] is True and img[self._m[b]] is True
 
         conds = [
             Condition("robot_ready", jobs.ready, "robot not busy and without fault", _BUSY),
             Condition("robot_done", jobs.done, "the robot job started last has finished", _BUSY),
             Condition("raw_part_present", sig(s["part_present"]),
                       f"{s['part_present']}: raw part at the pick position", _STARVED),
-            Condition("machine_ready", both(s["door_open"], s["ready"]),
+            Condition("machine_ready", m_both("door_open", "ready"),
                       f"{s['door_open']} and {s['ready']}: door open, machine idle (cycle "
                       "complete or empty)", _IDLE),
-            Condition("cycle_complete", both(s["cycle_complete"], s["mc_part"]),
+            Condition("cycle_complete", m_both("cycle_complete", "mc_part"),
                       f"{s['cycle_complete']} and {s['mc_part']}: finished part in the fixture",
                       _IDLE),
-            Condition("fixture_empty", not_sig(s["mc_part"]),
+            Condition("fixture_empty", m_not("mc_part"),
                       f"not {s['mc_part']}: the fixture is empty", _IDLE),
-            Condition("part_in_fixture", sig(s["mc_part"]),
+            Condition("part_in_fixture", m_sig("mc_part"),
                       f"{s['mc_part']}: part seated in the fixture", _IDLE),
-            Condition("part_clamped", both(s["mc_part"], s["clamp_closed"]),
+            Condition("part_clamped", m_both("mc_part", "clamp_closed"),
                       f"{s['mc_part']} and {s['clamp_closed']}", _IDLE),
-            Condition("part_unclamped", sig(s["clamp_open"]), f"{s['clamp_open']}", _IDLE),
-            Condition("cycle_acknowledged", sig(s["cycle_running"]),
+            Condition("part_unclamped", m_sig("clamp_open"), f"{s['clamp_open']}", _IDLE),
+            Condition("cycle_acknowledged", m_sig("cycle_running"),
                       f"{s['cycle_running']}: the machine took the cycle start", _IDLE),
-            Condition("robot_clear", not_sig(s["in_zone"]),
+            Condition("robot_clear", m_not("in_zone"),
                       f"not {s['in_zone']}: robot clear of the machine", _BUSY),
             Condition("pallet_present", sig(self.pallet.present_sig),
                       f"{self.pallet.present_sig}: a pallet is in place", _BLOCKED),
@@ -211,14 +247,27 @@ class CellController:
 
     # --- actions -----------------------------------------------------------------------------
     def _actions(self) -> dict[str, Action]:
-        c, s = self.config, self._sig
+        c = self.config
+        n = len(c.all_machines)
+        mn = c.machine if n == 1 else "<machine>"
+        s = _machine_signals(c.robot, mn)
 
         def job(name: str) -> Callable[[SignalImage], None]:
             return lambda img: self.jobs.start(img, name)
 
+        def m_job(base: str) -> Callable[[SignalImage], None]:   # the target machine's job
+            if n == 1:
+                return job(base)
+            return lambda img: self.jobs.start(img, machine_job(base, c.all_machines[self.target], n))
+
         def write(name: str, value: bool) -> Callable[[SignalImage], None]:
             def do(img: SignalImage) -> None:
                 img[name] = value
+            return do
+
+        def m_write(key: str, value: bool) -> Callable[[SignalImage], None]:   # to the target
+            def do(img: SignalImage) -> None:
+                img[self._m[key]] = value
             return do
 
         pick_guards = ("robot_ready", "raw_part_present", "pick_plausible", "gripper_open.gA")
@@ -226,28 +275,29 @@ class CellController:
             Action("job.home", job("home"), ("robot_ready",)),
             Action("job.pick", job("pick"), pick_guards, "to the raw part"),
             Action("job.pick_retract", job("pick_retract"), ("robot_ready",)),
-            Action("job.wait_machine", job("wait_machine"), ("robot_ready",),
+            Action("job.wait_machine", m_job("wait_machine"), ("robot_ready",),
                    "to the approach point in front of the door"),
             Action("job.load", self._job_load, ("robot_ready", "machine_ready", "fixture_empty"),
                    "into the machine to the fixture"),
-            Action("job.load_retract", job("load_retract"), ("robot_ready",)),
-            Action("job.unload", job("unload"), ("robot_ready", "machine_ready", "cycle_complete"),
+            Action("job.load_retract", m_job("load_retract"), ("robot_ready",)),
+            Action("job.unload", m_job("unload"), ("robot_ready", "machine_ready", "cycle_complete"),
                    "into the machine to the finished part"),
-            Action("job.unload_retract", job("unload_retract"), ("robot_ready",)),
+            Action("job.unload_retract", m_job("unload_retract"), ("robot_ready",)),
             Action("job.place", self._job_place, ("robot_ready", "pallet_present", "slot_free"),
                    "to the next pallet slot"),
             Action("job.place_retract", self._job_place_retract, ("robot_ready",)),
-            Action("cycle_start", write(s["cycle_start"], True), ("part_clamped", "robot_clear"),
+            Action("cycle_start", m_write("cycle_start", True), ("part_clamped", "robot_clear"),
                    f"{s['cycle_start']} on"),
-            Action("cycle_start_off", write(s["cycle_start"], False), (),
+            Action("cycle_start_off", m_write("cycle_start", False), (),
                    f"{s['cycle_start']} off"),
-            Action("clamp_req", write(s["clamp_req"], True), ("part_in_fixture",),
+            Action("clamp_req", m_write("clamp_req", True), ("part_in_fixture",),
                    f"{s['clamp_req']} on"),
-            Action("clamp_req_off", write(s["clamp_req"], False), (), f"{s['clamp_req']} off"),
-            Action("unclamp_req", write(s["unclamp_req"], True),
+            Action("clamp_req_off", m_write("clamp_req", False), (), f"{s['clamp_req']} off"),
+            Action("unclamp_req", m_write("unclamp_req", True),
                    (f"grasp_sensed.{c.unload_gripper}",), f"{s['unclamp_req']} on"),
-            Action("unclamp_req_off", write(s["unclamp_req"], False), (),
+            Action("unclamp_req_off", m_write("unclamp_req", False), (),
                    f"{s['unclamp_req']} off"),
+            Action("next_machine", self._next_machine, (), "serve the next machine in turn"),
             Action("count.pick", self._count_pick, ()),
             Action("count.load", self._count("loads"), ()),
             Action("count.unload", self._count_unload, ()),
@@ -262,10 +312,17 @@ class CellController:
 
     def _job_load(self, image: SignalImage) -> None:
         self.faults.on_load_start()
-        self.jobs.start(image, "load")
+        machines = self.config.all_machines
+        self.jobs.start(image, machine_job("load", machines[self.target], len(machines)))
+
+    def _next_machine(self, image: SignalImage) -> None:
+        machines = self.config.all_machines
+        self.target = (self.target + 1) % len(machines)
+        self._m = self._machine_sig[self.target]
+        image[self.target_signal] = machines[self.target]
 
     def _count_unload(self, image: SignalImage) -> None:
-        self.faults.on_unload()
+        self.faults.on_unload(self.target)
         self.unloads += 1
         image[self.count_signals["unloads"]] = self.unloads
 

@@ -14,6 +14,9 @@ Runs inside `CellController.scan`, before and after its sequence step, on the si
 - a grasp lost while carrying (grasp sensed after closing, then lost outside the fixture) sends
   the event `part_dropped` (see `controllers.sequences` for the recovery);
 - the machine's fault (`mc1.alarm`) and the robot's (`r1.fault`) are mirrored as alarms.
+With several machines the alarms `machine_fault`, `machine_timeout` and the clamp and fixture
+checks cover every machine (the detail names the machine); `fixture_part_after_unload` watches
+the machine unloaded last.
 A fault is reset by a rising edge of `safety.reset` when that signal exists, else automatically
 `auto_recover_s` after the fault state was entered.
 """
@@ -59,19 +62,27 @@ EXPLAINS: dict[str, tuple[str, ...]] = {
 class FaultSupervisor:
     """Alarms, timeouts, plausibility and drop detection for one `CellController`."""
 
-    def __init__(self, robot: str, machine: str, conveyor: str, grippers: tuple[str, ...],
-                 variant: str, cfg: FaultConfig, jobs: JobHandshake,
+    def __init__(self, robot: str, machines: str | tuple[str, ...], conveyor: str,
+                 grippers: tuple[str, ...], variant: str, cfg: FaultConfig, jobs: JobHandshake,
                  interlocks: tuple[str, ...]) -> None:
         self.cfg = cfg
         self.jobs = jobs
         self.grippers = grippers
         self.sm: StateMachine | None = None
+        self.machines = (machines,) if isinstance(machines, str) else tuple(machines)
+        machine = self.machines[0]
         self.sig = {"stop": f"{robot}.stop", "robot_fault": f"{robot}.fault",
                     "robot_reason": f"{robot}.fault_reason", "mc_alarm": f"{machine}.alarm",
                     "mc_wait": f"{machine}.wait_alarm",
                     "eye": f"{conveyor}.part_present", "run": f"{conveyor}.run",
                     "mc_part": f"{machine}.part_present", "clamp_open": f"{machine}.clamp_open",
                     "clamp_closed": f"{machine}.clamp_closed"}
+        # The machine signals of each machine (the first is `sig`'s); `_unload_at`: the machine
+        # unloaded last (its fixture must then be empty).
+        self.machine_sig = tuple({k: f"{m}.{self.sig[k].split('.', 1)[1]}" for k in (
+            "mc_alarm", "mc_wait", "mc_part", "clamp_open", "clamp_closed")}
+            for m in self.machines)
+        self._unload_at = 0
         self.close_sig = {g: f"{robot}.{g}.close" for g in grippers}
         self.grasp_sig = {g: f"{robot}.{g}.grasp_ok" for g in grippers}
         self.open_sig = {g: f"{robot}.{g}.open" for g in grippers}
@@ -117,7 +128,8 @@ class FaultSupervisor:
 
     def signals(self) -> tuple[str, ...]:
         """Every signal read or written (safety.reset / safety.state only if present)."""
-        return (*self.sig.values(), *self.alarms.signals())
+        extra = tuple(n for sig in self.machine_sig[1:] for n in sig.values())
+        return (*self.sig.values(), *extra, *self.alarms.signals())
 
     def conditions(self) -> list[Condition]:
         """Conditions the fault transitions of the sequence tables use."""
@@ -188,9 +200,11 @@ class FaultSupervisor:
         self._picks += 1
         self._belt_ran = False
 
-    def on_unload(self) -> None:
-        """The robot holds the finished part and takes it out of the fixture."""
+    def on_unload(self, machine: int = 0) -> None:
+        """The robot holds the finished part and takes it out of the fixture (of the machine
+        with index `machine`)."""
         self._unloaded = True
+        self._unload_at = machine
 
     def on_load_start(self) -> None:
         """A part is being put into the fixture."""
@@ -201,7 +215,9 @@ class FaultSupervisor:
         job = self.drop_job
         if job.startswith("place."):
             return "place_retract." + job.split(".", 1)[1]
-        return RETRACT_OF.get(job, "")
+        base, dot, machine = job.partition(".")   # `load.mc2` with several machines
+        retract = RETRACT_OF.get(base, "")
+        return f"{retract}.{machine}" if retract and dot else retract
 
     # --- scan --------------------------------------------------------------------------------
     def before(self, t: float, image: SignalImage) -> str | None:
@@ -241,27 +257,34 @@ class FaultSupervisor:
         if self.stop_active:
             image[s["stop"]] = True  # over the safety controller's False of this scan
         # Each alarm follows its input; the detail text is built only when one is raised.
-        if image[s["mc_alarm"]] is True:
-            a.raise_(image, t, "machine_fault", "machine fault input on")
+        if len(self.machines) > 1:
+            self._machine_alarms(image, t)
         else:
-            a.clear(image, t, "machine_fault")
-        mc_wait = str(image[s["mc_wait"]])
-        if mc_wait != "":
-            a.raise_(image, t, "machine_timeout", f"{s['mc_wait']}: {mc_wait}")
-        else:
-            a.clear(image, t, "machine_timeout")
+            if image[s["mc_alarm"]] is True:
+                a.raise_(image, t, "machine_fault", "machine fault input on")
+            else:
+                a.clear(image, t, "machine_fault")
+            mc_wait = str(image[s["mc_wait"]])
+            if mc_wait != "":
+                a.raise_(image, t, "machine_timeout", f"{s['mc_wait']}: {mc_wait}")
+            else:
+                a.clear(image, t, "machine_timeout")
         if image[s["robot_fault"]] is True:
             a.raise_(image, t, "robot_fault", str(image[s["robot_reason"]]))
         else:
             a.clear(image, t, "robot_fault")
-        eye, mc_part = image[s["eye"]] is True, image[s["mc_part"]] is True
-        cl_open, cl_closed = image[s["clamp_open"]] is True, image[s["clamp_closed"]] is True
+        eye = image[s["eye"]] is True
         self._check(image, t, "pick_eye_stuck", eye and self._stuck_eye()
                     and self._job_over("pick_retract", image))
-        self._check(image, t, "clamp_switches_both_on", cl_open and cl_closed)
-        self._check(image, t, "clamp_closed_without_part", cl_closed and not mc_part)
-        self._check(image, t, "fixture_part_after_unload", mc_part and self._unloaded
-                    and self._job_over("unload_retract", image))
+        if len(self.machines) > 1:
+            self._machine_checks(image, t)
+        else:
+            mc_part = image[s["mc_part"]] is True
+            cl_open, cl_closed = image[s["clamp_open"]] is True, image[s["clamp_closed"]] is True
+            self._check(image, t, "clamp_switches_both_on", cl_open and cl_closed)
+            self._check(image, t, "clamp_closed_without_part", cl_closed and not mc_part)
+            self._check(image, t, "fixture_part_after_unload", mc_part and self._unloaded
+                        and self._job_over("unload_retract", image))
         self._timeouts(image, t, sm, dt)
         in_fault = sm.state in FAULT_STATE_NAMES
         _track(self.episodes, in_fault, t, sm.state)
@@ -271,6 +294,38 @@ class FaultSupervisor:
         _track(self.halted, in_fault or bool(causes), t, ",".join(causes) or sm.state)
         if not in_fault:
             self._reset_seen = False
+
+    # --- several machines --------------------------------------------------------------------
+    def _machine_alarms(self, image: SignalImage, t: float) -> None:
+        """`machine_fault` / `machine_timeout` while any machine's input is on; the detail names
+        the first such machine."""
+        a = self.alarms
+        faulted = [m for m, sig in zip(self.machines, self.machine_sig) if image[sig["mc_alarm"]] is True]
+        if faulted:
+            a.raise_(image, t, "machine_fault", f"{', '.join(faulted)}: machine fault input on")
+        else:
+            a.clear(image, t, "machine_fault")
+        waits = [(sig["mc_wait"], w) for sig in self.machine_sig
+                 if (w := str(image[sig["mc_wait"]])) != ""]
+        if waits:
+            a.raise_(image, t, "machine_timeout", "; ".join(f"{n}: {w}" for n, w in waits))
+        else:
+            a.clear(image, t, "machine_timeout")
+
+    def _machine_checks(self, image: SignalImage, t: float) -> None:
+        """The clamp checks over every machine; the fixture check at the machine unloaded last."""
+        both = without = False
+        for sig in self.machine_sig:
+            part, cl_open = image[sig["mc_part"]] is True, image[sig["clamp_open"]] is True
+            cl_closed = image[sig["clamp_closed"]] is True
+            both = both or (cl_open and cl_closed)
+            without = without or (cl_closed and not part)
+        self._check(image, t, "clamp_switches_both_on", both)
+        self._check(image, t, "clamp_closed_without_part", without)
+        m = self.machines[self._unload_at]
+        part = image[self.machine_sig[self._unload_at]["mc_part"]] is True
+        self._check(image, t, "fixture_part_after_unload", part and self._unloaded
+                    and self._job_over(f"unload_retract.{m}", image))
 
     # --- helpers -----------------------------------------------------------------------------
     def _timeouts(self, image: SignalImage, t: float, sm: StateMachine, dt: float) -> None:

@@ -7,9 +7,10 @@ the same scan, and those after it wrote in the scan before.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from typing import Protocol
 
+from cell.errors import ScenarioError
 from cell.signals import SignalImage
 from controllers.cell_controller import CellConfig, CellController
 from controllers.conveyor import ConveyorConfig, ConveyorController
@@ -104,10 +105,15 @@ class Controllers:
         return out
 
 
-def build_controllers(cell: CellConfig, machine: MachineConfig,
+def build_controllers(cell: CellConfig, machine: MachineConfig | Sequence[MachineConfig],
                       conveyor: ConveyorConfig | None = None) -> Controllers:
-    """Conveyor, machine and cell controllers in scan order (the robot is appended by the caller).
-    """
+    """Conveyor, machine (each of several, in order) and cell controllers in scan order (the
+    robot is appended by the caller)."""
     conveyor = conveyor or ConveyorConfig(cell.conveyor)
-    return Controllers([ConveyorController(conveyor), MachineController(machine),
+    machines = [machine] if isinstance(machine, MachineConfig) else list(machine)
+    names = tuple(m.name for m in machines)
+    if names != cell.all_machines:
+        raise ScenarioError(f"machine controllers {names} do not match the cell's machines "
+                            f"{cell.all_machines}")
+    return Controllers([ConveyorController(conveyor), *(MachineController(m) for m in machines),
                         CellController(cell)])

@@ -34,13 +34,26 @@ _COMMON_JOBS: tuple[str, ...] = (
 )
 
 
-def required_jobs(variant: str, n_slots: int) -> tuple[str, ...]:
-    """Names of the robot jobs the cell controller starts for `variant` with `n_slots` slots."""
+# Robot jobs that go to one machine: with several machines each has its own, `<job>.<machine>`.
+MACHINE_JOBS: tuple[str, ...] = ("wait_machine", "load", "load_retract", "unload", "unload_retract")
+
+
+def machine_job(base: str, machine: str, n_machines: int) -> str:
+    """`base` for the only machine of a cell, `base.<machine>` when there are several."""
+    return base if n_machines == 1 else f"{base}.{machine}"
+
+
+def required_jobs(variant: str, n_slots: int, machines: tuple[str, ...] = ("mc1",)) -> tuple[str, ...]:
+    """Names of the robot jobs the cell controller starts for `variant` with `n_slots` slots
+    (with several `machines`, each machine's own `MACHINE_JOBS`, see `machine_job`)."""
     if variant not in VARIANTS:
         raise ValueError(f"variant {variant!r} is not one of {VARIANTS}")
     slots = tuple(f"place.{k}" for k in range(n_slots))
     retracts = tuple(f"place_retract.{k}" for k in range(n_slots))
-    return _COMMON_JOBS + slots + retracts
+    if len(machines) == 1:
+        return _COMMON_JOBS + slots + retracts
+    per_machine = tuple(machine_job(j, m, len(machines)) for m in machines for j in MACHINE_JOBS)
+    return ("home", "pick", "pick_retract") + per_machine + slots + retracts
 
 
 def _states(names_docs: tuple[tuple[str, str], ...]) -> tuple[State, ...]:
@@ -219,19 +232,63 @@ DOUBLE = Table(
 )
 
 
-def table_for(variant: str) -> Table:
-    """The sequence table of `variant` ("single" or "double")."""
-    if variant == "single":
-        return SINGLE
-    if variant == "double":
-        return DOUBLE
-    raise ValueError(f"variant {variant!r} is not one of {VARIANTS}")
+# --- several machines ------------------------------------------------------------------------
+# One robot serving several machining centres (lecture notes, "Robot-centred work cell: single
+# robot servicing 1 or more production machines") serves them in turn, round robin: the machine
+# being served is the cell controller's *target*; every machine-side condition and action of the
+# tables reads and writes the target's signals. The target moves on to the next machine as soon
+# as the machine just loaded has taken its cycle start (`next_machine`), so the robot works at
+# the other machines while this one machines. With one machine the tables above are used as they
+# are.
+_NEXT_SINGLE = Transition("cycle_starting", "to_machine", "cycle_acknowledged", (),
+                          ("cycle_start_off", "job.wait_machine"))
+_NEXT_DOUBLE = Transition("cycle_starting", "cycle_started", "cycle_acknowledged", (),
+                          ("cycle_start_off",))
 
 
-# Robot jobs that go to one machine: with several machines each has its own, `<job>.<machine>`.
-MACHINE_JOBS: tuple[str, ...] = ("wait_machine", "load", "load_retract", "unload", "unload_retract")
+def _several(table: Table, replaced: Transition, added: tuple[Transition, ...],
+             states: tuple[State, ...], n: int, doc: str) -> Table:
+    i = table.transitions.index(replaced)
+    kind = table.name[table.name.index("(") + 1:-1]
+    return Table(name=f"cell ({kind}, {n} machines)", initial=table.initial,
+                 states=table.states + states, events=table.events, doc=doc,
+                 transitions=table.transitions[:i] + added + table.transitions[i + 1:])
 
 
-def machine_job(base: str, machine: str, n_machines: int) -> str:
-    """`base` for the only machine of a cell, `base.<machine>` when there are several."""
-    return base if n_machines == 1 else f"{base}.{machine}"
+def _single_several(n: int) -> Table:
+    # Single gripper: once the machine just loaded runs, the robot (empty) turns to the next
+    # machine: a raw part for it when its fixture is empty, else to its door to wait for its cycle
+    # to complete, unload it, place the part, and fetch it a raw part.
+    added = (
+        Transition("cycle_starting", "cycle_started", "cycle_acknowledged", (),
+                   ("cycle_start_off", "next_machine")),
+        Transition("cycle_started", "picking", "fixture_empty", (), ("job.pick",)),
+        Transition("cycle_started", "to_machine", "part_in_fixture", (), ("job.wait_machine",)),
+    )
+    state = _states((("cycle_started", "machine running: to the next machine, or to the conveyor "
+                                       "for its raw part when its fixture is empty"),))
+    return _several(SINGLE, _NEXT_SINGLE, added, state, n,
+                    "pick -> load machine k -> cycle start k -> next machine k+1: pick for it when "
+                    "empty, else wait, unload, place, pick -> load k+1 ...")
+
+
+def _double_several(n: int) -> Table:
+    # Double gripper: the same swap at each machine in turn; after a cycle start the raw part
+    # fetched next goes to the next machine.
+    added = (Transition("cycle_starting", "cycle_started", "cycle_acknowledged", (),
+                        ("cycle_start_off", "next_machine")),)
+    return _several(DOUBLE, _NEXT_DOUBLE, added, (), n,
+                    "pick (A) -> wait at machine k -> unload (B) -> load (A) -> cycle start k -> "
+                    "place (B) -> pick -> machine k+1 ...")
+
+
+def table_for(variant: str, n_machines: int = 1) -> Table:
+    """The sequence table of `variant` ("single" or "double") for a cell of `n_machines`."""
+    if variant not in VARIANTS:
+        raise ValueError(f"variant {variant!r} is not one of {VARIANTS}")
+    if n_machines < 1:
+        raise ValueError(f"a cell has at least one machine, got {n_machines}")
+    if n_machines == 1:
+        return SINGLE if variant == "single" else DOUBLE
+    return _single_several(n_machines) if variant == "single" else _double_several(n_machines)
+
