@@ -1,7 +1,9 @@
 """Assemble the cell's MjSpec from device models placed by the scenario's layout.
 
 Each device file in models/ is attached with a prefix per instance (`r1/`, `cv1/`, `mc1/`,
-`pal1/`); the gripper is attached at the robot's flange site (`r1/gA/`). Parts are a pool of
+`mc2/`, ..., `pal1/`); the gripper is attached at the robot's flange site (`r1/gA/`). A layout
+whose machining centres stand on each other, on the conveyor, on the pallet or across the safety
+fence is an error naming the machine's key (`check_footprints`). Parts are a pool of
 free bodies parked in a store outside the cell until the infeed releases them, so the model never
 changes size during a run. Welds between each gripper and each part are declared inactive; the
 plant activates one when a grasp is sensed.
@@ -9,6 +11,7 @@ plant activates one when a grasp is sensed.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -18,7 +21,8 @@ import numpy as np
 from cell.build.frames import yaw_quat
 from cell.build.safety_layout import add_safety
 from cell.devices import attach_device
-from cell.errors import ModelError
+from cell.devices.fence import POST_SIDE_M as FENCE_POST_M
+from cell.errors import ModelError, ScenarioError
 from cell.scenario import Scenario
 
 MODELS_DIR = Path(__file__).resolve().parents[2] / "models"
@@ -85,6 +89,7 @@ def part_half_extents(scenario: Scenario) -> np.ndarray:
 
 def build_spec(scenario: Scenario) -> mujoco.MjSpec:
     """The whole cell as an MjSpec (not yet compiled)."""
+    check_footprints(scenario)
     run = scenario.run
     spec = mujoco.MjSpec()
     spec.modelname = scenario.name
@@ -101,10 +106,11 @@ def build_spec(scenario: Scenario) -> mujoco.MjSpec:
     _add_robot(spec, scenario)
     _add_device(spec, "conveyor", scenario.conveyor.name, scenario.conveyor.pick_xyz,
                 scenario.conveyor.yaw_deg)
-    _add_device(spec, "machining_centre", scenario.machine.name, scenario.machine.xyz,
-                scenario.machine.yaw_deg)
+    for mc in scenario.all_machines:
+        _add_device(spec, "machining_centre", mc.name, mc.xyz, mc.yaw_deg)
     _add_pallet(spec, scenario)
-    _exclude_machine_internal(spec, scenario)
+    for mc in scenario.all_machines:
+        _exclude_machine_internal(spec, mc.name)
     if scenario.safety.enabled:
         add_safety(spec, scenario, device_spec("operator"))
     _add_parts(spec, scenario)
@@ -173,14 +179,92 @@ MACHINE_MOVING = ("door", "clamp_jaw", "spindle")
 MACHINE_FIXED = ("machining_centre", "seat")
 
 
-def _exclude_machine_internal(spec: mujoco.MjSpec, scenario: Scenario) -> None:
-    mc = scenario.machine.name
+def _exclude_machine_internal(spec: mujoco.MjSpec, mc: str) -> None:
     moving = [f"{mc}/{b}" for b in MACHINE_MOVING if spec.body(f"{mc}/{b}") is not None]
     fixed = [f"{mc}/{b}" for b in MACHINE_FIXED if spec.body(f"{mc}/{b}") is not None] + ["world"]
     pairs = [(a, b) for a in moving for b in fixed]
     pairs += [(a, b) for i, a in enumerate(moving) for b in moving[i + 1:]]
     for a, b in pairs:
         spec.add_exclude(bodyname1=a, bodyname2=b)
+
+
+# ---------------------------------------------------------------------------- floor footprints
+@functools.cache
+def device_footprint(kind: str) -> tuple[float, float, float, float]:
+    """(x_lo, y_lo, x_hi, y_hi) in its own frame of models/<kind>'s geoms seen from above, m.
+
+    The box that holds every geom's bounding box (MuJoCo's `geom_aabb`, placed by the geom's pose
+    after kinematics at the model's reference configuration), projected on the floor.
+    """
+    model = device_spec(kind).compile()
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    signs = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], dtype=float)
+    lo, hi = np.full(2, np.inf), np.full(2, -np.inf)
+    for g in range(model.ngeom):
+        if model.geom_type[g] == mujoco.mjtGeom.mjGEOM_PLANE:
+            continue   # unbounded
+        centre, half = model.geom_aabb[g, :3], model.geom_aabb[g, 3:]
+        world = (centre + signs * half) @ data.geom_xmat[g].reshape(3, 3).T + data.geom_xpos[g]
+        lo, hi = np.minimum(lo, world[:, :2].min(axis=0)), np.maximum(hi, world[:, :2].max(axis=0))
+    return float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1])
+
+
+def footprint_corners(kind: str, xyz, yaw_deg: float) -> np.ndarray:
+    """World (x, y) of the four corners of the device's footprint placed at `xyz`, `yaw_deg`."""
+    x0, y0, x1, y1 = device_footprint(kind)
+    local = np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1]])
+    c, s = np.cos(np.radians(yaw_deg)), np.sin(np.radians(yaw_deg))
+    return local @ np.array([[c, s], [-s, c]]) + np.asarray(xyz[:2], dtype=float)
+
+
+def polygons_overlap(a: np.ndarray, b: np.ndarray, tol_m: float = 1e-9) -> bool:
+    """Whether two convex polygons (corners in order, (n, 2), m) share more than a boundary.
+
+    Separating axis theorem: they are apart when their projections on the normal of some edge of
+    either polygon are disjoint.
+    """
+    for poly in (a, b):
+        for ex, ey in np.roll(poly, -1, axis=0) - poly:
+            n = np.array([-ey, ex]) / np.hypot(ex, ey)
+            pa, pb = a @ n, b @ n
+            if pa.max() <= pb.min() + tol_m or pb.max() <= pa.min() + tol_m:
+                return False
+    return True
+
+
+def check_footprints(scenario: Scenario) -> None:
+    """Raise ScenarioError when a machining centre's footprint overlaps another machine's, the
+    conveyor's or the pallet's, or stands across the safety fence."""
+    file = scenario.source or scenario.name
+    cv, pal = scenario.conveyor, scenario.pallet
+    others = [(f"conveyor {cv.name}", footprint_corners("conveyor", cv.pick_xyz, cv.yaw_deg)),
+              (f"pallet {pal.name}", footprint_corners("pallet", pal.xyz, pal.yaw_deg))]
+    for k, mc in enumerate(scenario.all_machines):
+        key = f"machines[{k}].xyz" if scenario.machines else "machine.xyz"
+        mine = footprint_corners("machining_centre", mc.xyz, mc.yaw_deg)
+        for what, theirs in others:
+            if polygons_overlap(mine, theirs):
+                raise ScenarioError(f"{file}: {key}: machine {mc.name} at {list(mc.xyz)} (yaw "
+                                    f"{mc.yaw_deg:g} deg) overlaps {what} on the floor; expected "
+                                    "the footprints apart (models/*/README.md)")
+        if scenario.safety.enabled and _across_fence(scenario, mine):
+            raise ScenarioError(f"{file}: {key}: machine {mc.name} at {list(mc.xyz)} stands across "
+                                f"the safety fence (side {scenario.safety.fence_side_m:g} m around "
+                                f"{list(scenario.safety.fence_centre_xy)}); expected it clear of the fence line")
+        others.append((f"machine {mc.name}", mine))
+
+
+def _across_fence(scenario: Scenario, corners: np.ndarray) -> bool:
+    """Whether a footprint meets the fence line: it overlaps the square out to the posts' outer
+    faces but is not inside the square within their inner faces."""
+    sf = scenario.safety
+    h, t = sf.fence_side_m / 2.0, FENCE_POST_M / 2.0
+    cx, cy = sf.fence_centre_xy
+    outer = np.array([[cx - h - t, cy - h - t], [cx + h + t, cy - h - t],
+                      [cx + h + t, cy + h + t], [cx - h - t, cy + h + t]])
+    inside = bool(np.all(np.abs(corners - (cx, cy)) < h - t))
+    return polygons_overlap(corners, outer) and not inside
 
 
 def _add_parts(spec: mujoco.MjSpec, scenario: Scenario) -> None:

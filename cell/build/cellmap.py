@@ -34,8 +34,31 @@ class ToolMap:
 
 
 @dataclass
+class MachineMap:
+    """Ids of one machining centre in the compiled model."""
+    name: str
+    door_act: int
+    door_pos_adr: int
+    door_range: tuple[float, float]
+    clamp_act: int
+    clamp_pos_adr: int
+    clamp_range: tuple[float, float]
+    spindle_act: int
+    spindle_vel_adr: int
+    fixture_touch_adr: int
+    fixture_site: int
+    approach_site: int
+    lamp_geom: int
+    bodies: frozenset[int]
+
+
+@dataclass
 class CellMap:
-    """Ids by name for the compiled cell."""
+    """Ids by name for the compiled cell.
+
+    `machines` holds every machining centre in scenario order; the flat machine fields (`door_act`
+    ... `lamp_geom`) are the first machine's, `machine_bodies` the bodies of them all.
+    """
     model: mujoco.MjModel
     robot_qpos: np.ndarray
     robot_dof: np.ndarray
@@ -67,6 +90,7 @@ class CellMap:
     part_dof: np.ndarray
     machine_bodies: frozenset[int]
     conveyor_bodies: frozenset[int]
+    machines: tuple[MachineMap, ...] = ()
     home_q: np.ndarray = field(default_factory=lambda: np.zeros(6))
 
 
@@ -141,7 +165,7 @@ def map_cell(model: mujoco.MjModel, scenario: Scenario) -> CellMap:
     J, B, S, A, G = (mujoco.mjtObj.mjOBJ_JOINT, mujoco.mjtObj.mjOBJ_BODY, mujoco.mjtObj.mjOBJ_SITE,
                      mujoco.mjtObj.mjOBJ_ACTUATOR, mujoco.mjtObj.mjOBJ_GEOM)
     r = scenario.robot.name
-    cv, mc, pal = scenario.conveyor.name, scenario.machine.name, scenario.pallet.name
+    cv, pal = scenario.conveyor.name, scenario.pallet.name
     joints = [_id(model, J, f"{r}/joint{i}") for i in range(1, 7)]
     acts = [_id(model, A, f"{r}/act{i}") for i in range(1, 7)]
     n_parts = part_pool_size(scenario)
@@ -153,8 +177,8 @@ def map_cell(model: mujoco.MjModel, scenario: Scenario) -> CellMap:
     gripper_bodies = _subtree(model, palm)
     for tool, names in tool_names.items():
         tools[tool] = _tool_map(model, r, tool, names, palm, n_parts, gripper_bodies)
-    door_j = _id(model, J, f"{mc}/door")
-    clamp_j = _id(model, J, f"{mc}/clamp")
+    machines = tuple(_machine_map(model, mc.name) for mc in scenario.all_machines)
+    first = machines[0]
     slots = scenario.pallet.rows * scenario.pallet.cols
     key = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_KEY, f"{r}/home")
     home = (model.key_qpos[key][model.jnt_qposadr[joints]].copy() if key >= 0 else np.zeros(6))
@@ -171,6 +195,38 @@ def map_cell(model: mujoco.MjModel, scenario: Scenario) -> CellMap:
         eye_adr=_sensor_adr(model, f"{cv}/part_present"),
         pick_site=_id(model, S, f"{cv}/pick"),
         infeed_site=_id(model, S, f"{cv}/infeed"),
+        door_act=first.door_act,
+        door_pos_adr=first.door_pos_adr,
+        door_range=first.door_range,
+        clamp_act=first.clamp_act,
+        clamp_pos_adr=first.clamp_pos_adr,
+        clamp_range=first.clamp_range,
+        spindle_act=first.spindle_act,
+        spindle_vel_adr=first.spindle_vel_adr,
+        fixture_touch_adr=first.fixture_touch_adr,
+        fixture_site=first.fixture_site,
+        approach_site=first.approach_site,
+        lamp_geom=first.lamp_geom,
+        slot_sites=np.array([_id(model, S, f"{pal}/slot{k}") for k in range(slots)]),
+        part_bodies=part_bodies,
+        part_geoms=np.array([_id(model, G, f"part{i}") for i in range(n_parts)]),
+        part_qpos=model.jnt_qposadr[part_joints].copy(),
+        part_dof=model.jnt_dofadr[part_joints].copy(),
+        machine_bodies=frozenset().union(*(mc.bodies for mc in machines)),
+        conveyor_bodies=_subtree(model, _id(model, B, f"{cv}/conveyor")),
+        machines=machines,
+        home_q=home,
+    )
+
+
+def _machine_map(model: mujoco.MjModel, mc: str) -> MachineMap:
+    """The ids of machining centre `mc` (its model's names under the prefix `<mc>/`)."""
+    J, B, S, A, G = (mujoco.mjtObj.mjOBJ_JOINT, mujoco.mjtObj.mjOBJ_BODY, mujoco.mjtObj.mjOBJ_SITE,
+                     mujoco.mjtObj.mjOBJ_ACTUATOR, mujoco.mjtObj.mjOBJ_GEOM)
+    door_j = _id(model, J, f"{mc}/door")
+    clamp_j = _id(model, J, f"{mc}/clamp")
+    return MachineMap(
+        name=mc,
         door_act=_id(model, A, f"{mc}/door"),
         door_pos_adr=_sensor_adr(model, f"{mc}/door_pos"),
         door_range=tuple(model.jnt_range[door_j]),
@@ -183,14 +239,7 @@ def map_cell(model: mujoco.MjModel, scenario: Scenario) -> CellMap:
         fixture_site=_id(model, S, f"{mc}/fixture"),
         approach_site=_id(model, S, f"{mc}/approach"),
         lamp_geom=_id(model, G, f"{mc}/lamp"),
-        slot_sites=np.array([_id(model, S, f"{pal}/slot{k}") for k in range(slots)]),
-        part_bodies=part_bodies,
-        part_geoms=np.array([_id(model, G, f"part{i}") for i in range(n_parts)]),
-        part_qpos=model.jnt_qposadr[part_joints].copy(),
-        part_dof=model.jnt_dofadr[part_joints].copy(),
-        machine_bodies=_subtree(model, _id(model, B, f"{mc}/machining_centre")),
-        conveyor_bodies=_subtree(model, _id(model, B, f"{cv}/conveyor")),
-        home_q=home,
+        bodies=_subtree(model, _id(model, B, f"{mc}/machining_centre")),
     )
 
 

@@ -3,8 +3,11 @@
 Points are tool-centre-point poses world_T_tcp, taught above and at each station (via points for
 obstacle avoidance are written here, in the program, not hidden in the planner):
 `pick_above`, `pick`, `mc_approach` (outside the machine door), `mc_above`, `mc_fixture`,
-`slot<k>_above`, `slot<k>`, and the joint-space point `home`. Every point is checked with IK at
-load: a station out of reach is an error naming the scenario key.
+`slot<k>_above`, `slot<k>`, and the joint-space point `home`. A cell with several machining
+centres has each machine's points and jobs once per machine, named by
+`controllers.sequences.machine_job` (`mc_fixture.mc2`, `load.mc2`; one machine keeps the plain
+names). Every point is checked with IK at load: a station out of reach is an error naming the
+scenario key.
 """
 
 from __future__ import annotations
@@ -15,12 +18,13 @@ import mujoco
 import numpy as np
 
 from cell.build.assemble import part_half_extents
-from cell.build.cellmap import CellMap, site_pose
+from cell.build.cellmap import CellMap, MachineMap, site_pose
 from cell.build.frames import pose, rot_x, rot_z
 from cell.errors import ScenarioError, UnreachableError
 from cell.kinematics import DHRobot, arm6_robot
 from cell.scenario import Scenario
 from controllers.robot_jobs import Job, Move
+from controllers.sequences import machine_job
 
 PLACE_GAP_M = 0.002         # release a part this far above the pallet board
 SEAT_GAP_M = -0.001         # ... and pressed 1 mm onto the fixture seat, so it is sensed while held
@@ -109,24 +113,19 @@ def build_program(scenario: Scenario, cmap: CellMap) -> Program:
     points["pick_above"] = pose(_down(yaw), pick + [0, 0, lift])
     keys.update(pick="conveyor.pick_xyz", pick_above="conveyor.pick_xyz")
 
-    fixture = data.site_xpos[cmap.fixture_site].copy()
-    door = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, f"{scenario.machine.name}/door")
-    mc_x = data.site_xmat[cmap.fixture_site].reshape(3, 3)[:, 0]   # out through the door
-    door_plane = float((data.xpos[door] - fixture) @ mc_x)
-    approach = fixture + mc_x * (door_plane + scenario.machine.approach_clearance_m)
-    mc_R = data.site_xmat[cmap.fixture_site].reshape(3, 3)
-    # The part is set against the fixed jaw (machine -y), not centred on the fixture site
-    # (models/machining_centre/README.md); fingers close along the machine's x, clear of the jaws.
-    jaw_y = FIXED_JAW_FACE_Y_M + half[1] + JAW_CLEARANCE_M
-    press = SEAT_GAP_M / 2 if scenario.gripper.kind == "vacuum" else SEAT_GAP_M   # a cup is stiff
-    seat = fixture + mc_R[:, 1] * jaw_y + [0, 0, half[2] + press] + grip
-    carry_z = seat[2] + 2 * half[2] + CARRY_CLEARANCE_M
-    yaw = _facing(float(np.arctan2(mc_R[1, 1], mc_R[0, 1])), yaw_to(fixture))
-    points["mc_fixture"] = pose(_down(yaw), seat)
-    points["mc_above"] = pose(_down(yaw), [seat[0], seat[1], carry_z])
-    points["mc_approach"] = pose(_down(yaw), [approach[0], approach[1], carry_z])
-    keys.update(mc_fixture="machine.xyz", mc_above="machine.xyz",
-                mc_approach="machine.approach_clearance_m")
+    n_mc = len(cmap.machines)
+    for k, mmap in enumerate(cmap.machines):
+        clearance = scenario.all_machines[k].approach_clearance_m
+        key = f"machines[{k}]" if scenario.machines else "machine"
+        names = {p: machine_job(p, mmap.name, n_mc)
+                 for p in ("mc_fixture", "mc_above", "mc_approach")}
+        seat, above, approach, yaw = _machine_points(m, data, mmap, clearance, half, grip,
+                                                     scenario.gripper.kind, yaw_to)
+        points[names["mc_fixture"]] = pose(_down(yaw), seat)
+        points[names["mc_above"]] = pose(_down(yaw), above)
+        points[names["mc_approach"]] = pose(_down(yaw), approach)
+        keys.update({names["mc_fixture"]: f"{key}.xyz", names["mc_above"]: f"{key}.xyz",
+                     names["mc_approach"]: f"{key}.approach_clearance_m"})
 
     for k, site in enumerate(cmap.slot_sites):
         top = data.site_xpos[site].copy()
@@ -136,12 +135,36 @@ def build_program(scenario: Scenario, cmap: CellMap) -> Program:
         points[f"slot{k}_above"] = pose(_down(yaw), centre + [0, 0, lift])
         keys[f"slot{k}"] = keys[f"slot{k}_above"] = "pallet.xyz"
 
-    jobs = _teach(_jobs(scenario, len(cmap.slot_sites)), robot, tools, points, keys, scenario)
-    zones = {scenario.machine.name: _machine_zone(cmap, data, scenario.machine.name)}
+    machines = [mmap.name for mmap in cmap.machines]
+    jobs = _teach(_jobs(scenario, len(cmap.slot_sites), machines), robot, tools, points, keys,
+                  scenario)
+    zones = {mmap.name: _machine_zone(cmap, data, mmap.name) for mmap in cmap.machines}
     return Program(robot=robot, tools=tools, points=points, jobs=jobs, zones=zones)
 
 
-def _jobs(scenario: Scenario, n_slots: int) -> dict[str, Job]:
+def _machine_points(m: mujoco.MjModel, data: mujoco.MjData, mmap: MachineMap, clearance_m: float,
+                    half: np.ndarray, grip: np.ndarray, gripper: str,
+                    yaw_to) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+    """World positions of one machine's fixture seat, the point above it and the approach point
+    outside its door (all at the carry height but the seat), and the tool yaw there."""
+    fixture = data.site_xpos[mmap.fixture_site].copy()
+    door = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, f"{mmap.name}/door")
+    mc_x = data.site_xmat[mmap.fixture_site].reshape(3, 3)[:, 0]   # out through the door
+    door_plane = float((data.xpos[door] - fixture) @ mc_x)
+    approach = fixture + mc_x * (door_plane + clearance_m)
+    mc_R = data.site_xmat[mmap.fixture_site].reshape(3, 3)
+    # The part is set against the fixed jaw (machine -y), not centred on the fixture site
+    # (models/machining_centre/README.md); fingers close along the machine's x, clear of the jaws.
+    jaw_y = FIXED_JAW_FACE_Y_M + half[1] + JAW_CLEARANCE_M
+    press = SEAT_GAP_M / 2 if gripper == "vacuum" else SEAT_GAP_M   # a cup is stiff
+    seat = fixture + mc_R[:, 1] * jaw_y + [0, 0, half[2] + press] + grip
+    carry_z = seat[2] + 2 * half[2] + CARRY_CLEARANCE_M
+    yaw = _facing(float(np.arctan2(mc_R[1, 1], mc_R[0, 1])), yaw_to(fixture))
+    return (seat, np.array([seat[0], seat[1], carry_z]),
+            np.array([approach[0], approach[1], carry_z]), yaw)
+
+
+def _jobs(scenario: Scenario, n_slots: int, machines: list[str]) -> dict[str, Job]:
     move = scenario.robot.motion                 # "joint" or "slew" between stations
     double = scenario.gripper.kind == "double"
     raw, done = ("gA", "gB") if double else ("gA", "gA")
@@ -149,14 +172,22 @@ def _jobs(scenario: Scenario, n_slots: int) -> dict[str, Job]:
         Job("home", (Move(move, "home"),), raw),
         Job("pick", (Move(move, "pick_above"), Move("linear", "pick")), raw),
         Job("pick_retract", (Move("linear", "pick_above"),), raw),
-        Job("wait_machine", (Move(move, "mc_approach"),), done),
-        Job("load", (Move(move, "mc_approach"), Move("linear", "mc_above"),
-                     Move("linear", "mc_fixture")), raw),
-        Job("load_retract", (Move("linear", "mc_above"), Move("linear", "mc_approach")), raw),
-        Job("unload", (Move(move, "mc_approach"), Move("linear", "mc_above"),
-                       Move("linear", "mc_fixture")), done),
-        Job("unload_retract", (Move("linear", "mc_above"), Move("linear", "mc_approach")), done),
     ]
+    n = len(machines)
+    for mc in machines:
+        fixture, above, approach = (machine_job(p, mc, n)
+                                    for p in ("mc_fixture", "mc_above", "mc_approach"))
+        jobs += [
+            Job(machine_job("wait_machine", mc, n), (Move(move, approach),), done),
+            Job(machine_job("load", mc, n), (Move(move, approach), Move("linear", above),
+                                             Move("linear", fixture)), raw),
+            Job(machine_job("load_retract", mc, n), (Move("linear", above),
+                                                     Move("linear", approach)), raw),
+            Job(machine_job("unload", mc, n), (Move(move, approach), Move("linear", above),
+                                               Move("linear", fixture)), done),
+            Job(machine_job("unload_retract", mc, n), (Move("linear", above),
+                                                       Move("linear", approach)), done),
+        ]
     for k in range(n_slots):
         jobs.append(Job(f"place.{k}", (Move(move, f"slot{k}_above"), Move("linear", f"slot{k}")), done))
         jobs.append(Job(f"place_retract.{k}", (Move("linear", f"slot{k}_above"),), done))

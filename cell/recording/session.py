@@ -9,7 +9,7 @@
    compiled model, the static geometry is logged, and the initial value of every signal is kept.
 3. `Simulation.advance` calls `recorder.due(t)` and `recorder.frame(t, data)` at each servo tick:
    body poses, the robot's joints, torques, TCP position and measured TCP speed with the active
-   limit, and any geom colour that changed (parts machined, the machine's status lamp).
+   limit, and any geom colour that changed (parts machined, the machines' status lamps).
 4. `finish_recording(cell, recorder, report, path)` after the run: every signal change (with its
    initial value at t = 0), each controller's state, every event of the report, a marker per
    completed cycle, the run's summary, then the .rrd is written with the default blueprint.
@@ -131,10 +131,11 @@ class CellRecorder:
         self._tcp = int(cmap.tcp_site)
         self._vel = np.zeros(6)
         self._model = model
-        # Geoms whose colour the plant changes at run time: the parts and the status lamp.
-        self._watched = np.array(sorted({int(g) for g in cmap.part_geoms} | {int(cmap.lamp_geom)}),
+        # Geoms whose colour the plant changes at run time: the parts and every machine's lamp.
+        lamps = [int(mc.lamp_geom) for mc in cmap.machines] or [int(cmap.lamp_geom)]
+        self._watched = np.array(sorted({int(g) for g in cmap.part_geoms} | set(lamps)),
                                  dtype=np.intp)
-        rec.log_static_geometry(changing_colour=[int(cmap.lamp_geom)])
+        rec.log_static_geometry(changing_colour=lamps)
         self._all_rgba = model.geom_rgba
         self._rgba = np.array(model.geom_rgba[self._watched])
         self._rgba_bytes = model.geom_rgba.tobytes()

@@ -48,7 +48,27 @@ def load(name: str | Path | None = None) -> Scenario:
         raise ScenarioError(f"{path}: cannot read: {exc.strerror}") from None
     scenario = from_dict(Scenario, data, str(path))
     _check_part(scenario, str(path))
+    scenario = _with_machines(scenario, data, str(path))
     return dataclasses.replace(scenario, source=str(path))
+
+
+def _with_machines(scenario: Scenario, data: dict[str, Any], file: str) -> Scenario:
+    """`[[machines]]` instead of `[machine]`: non-empty, unique names; `machine` is the first."""
+    if "machines" not in data:
+        return scenario
+    if "machine" in data:
+        raise ScenarioError(f"{file}: machine, machines: expected either [machine] (one machining "
+                            "centre) or [[machines]] (several), not both")
+    machines = scenario.machines
+    if not machines:
+        raise ScenarioError(f"{file}: machines: expected at least one [[machines]] table, got none")
+    seen: dict[str, int] = {}
+    for k, mc in enumerate(machines):
+        if mc.name in seen:
+            raise ScenarioError(f"{file}: machines[{k}].name: expected a name of its own, got "
+                                f"'{mc.name}' (the name of machines[{seen[mc.name]}])")
+        seen[mc.name] = k
+    return dataclasses.replace(scenario, machine=machines[0])
 
 
 def _check_part(scenario: Scenario, file: str) -> None:

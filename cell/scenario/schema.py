@@ -131,8 +131,15 @@ class Scenario:
     arrivals: ArrivalSpec = spec(factory=ArrivalSpec)
     conveyor: ConveyorSpec = spec(factory=ConveyorSpec)
     machine: MachineSpec = spec(factory=MachineSpec)
+    machines: tuple[MachineSpec, ...] = spec(
+        (), doc="[[machines]]: the machining centres, when more than one")
     pallet: PalletSpec = spec(factory=PalletSpec)
     safety: SafetySpec = spec(factory=SafetySpec)
     events: tuple[EventSpec, ...] = spec((), doc="[[events]]: operator, e-stop, reset, faults")
     faults: FaultsSpec = spec(factory=FaultsSpec)
     source: str = spec("", doc="the file it was loaded from (set by the loader)")
+
+    @property
+    def all_machines(self) -> tuple[MachineSpec, ...]:
+        """The cell's machining centres in scenario order: `[[machines]]`, else the one `[machine]`."""
+        return self.machines or (self.machine,)

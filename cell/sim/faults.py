@@ -2,8 +2,9 @@
 
 A PlantIO block (cell.sim.loop): `read(t, img)` runs right after the plant sampled its inputs,
 `write(t, img)` right after it applied its outputs. Kinds served (`FAULT_KINDS`):
-- `machine_fault` (target: machine name): the machine's fault input `<target>.fault` is on for
-  `duration_s` (the NC's alarm contact; the machine controller stops, lamp red);
+- `machine_fault` (target: a machine's name, default the first machine's): the machine's fault
+  input `<target>.fault` is on for `duration_s` (the NC's alarm contact; the machine controller
+  stops, lamp red);
 - `sensor_force` (target: a signal): the input is overwritten with `value` after the plant
   sampled it, for `duration_s` (a stuck photo-eye, a failed limit switch);
 - `part_misfeed`: the first release due at or after `t_s` does not happen (no part at the infeed);
@@ -68,10 +69,11 @@ class FaultInjector:
         """The event's target, checked against the plant and the image."""
         n = self.plant.n
         if e.kind == "machine_fault":
-            name = e.target or n.machine
-            if f"{name}.fault" not in self.image:
+            machines = n.all_machines
+            name = e.target or machines[0]
+            if name not in machines or f"{name}.fault" not in self.image:
                 raise ScenarioError(f"{where}: machine_fault target {name!r}: no machine of that "
-                                    f"name; machines: {n.machine}")
+                                    f"name; machines: {', '.join(machines)}")
             return name
         if e.kind == "sensor_force":
             if e.target not in self.image:

@@ -2,6 +2,9 @@
 
 A mixin of `cell.sim.plant.Plant` (it uses the plant's MjData, cell map, ledger and log): the
 accounting a real cell's MES keeps, from part positions the plant reads, never the controllers.
+A part on a machine's fixture is `where == "fixture"` in a cell with one machining centre and
+`"fixture:<machine>"` in a cell with several (`on_fixture` reads both); it is machined while that
+machine's spindle runs with its clamp closed, for that machine's `machining_time_s`.
 """
 
 from __future__ import annotations
@@ -19,8 +22,22 @@ FLOOR_Z_M = 0.30               # a part below this height has fallen to the floo
 INFEED_CLEAR_M = 0.09          # the infeed waits until the last part has moved this far on
 
 
+def on_fixture(where: str) -> bool:
+    """Whether a part's `where` is a machine's fixture (one machine: "fixture", several:
+    "fixture:<machine>")."""
+    return where.startswith("fixture")
+
+
 class PartFlow:
     """Arrivals, part location and completion, scrap; see the module docstring."""
+
+    def _fixture_accounts(self) -> list[tuple[str, str, str, float]]:
+        """Per machine: the `where` of a part on its fixture, its spindle-running and
+        clamp-closed signals and its machining time, s."""
+        machines = self.sc.all_machines
+        several = len(machines) > 1
+        return [(f"fixture:{mc.name}" if several else "fixture", f"{mc.name}.spindle_running",
+                 f"{mc.name}.clamp_closed", float(mc.machining_time_s)) for mc in machines]
 
     def update_parts(self, t: float, img, scan_s: float) -> None:
         """Arrivals, machining, where each part is, completions, drops, pallet swap."""
@@ -72,8 +89,8 @@ class PartFlow:
         live = list(self._live())
         if not live:
             return
-        c = self.cmap
-        (fx, fy, fz), slots = self._site_cache if self._sites_static else self._site_positions()
+        (fx, fy, fz), slots, more = (self._site_cache if self._sites_static
+                                     else self._site_positions())
         half_z = float(self.half[2])
         pos = self._part_positions()
         for part in live:
@@ -87,15 +104,15 @@ class PartFlow:
             if where == "conveyor":
                 continue
             if math.hypot(px - fx, py - fy) < 0.03 and abs(pz - fz - half_z) < 0.02:
-                part.where = "fixture"
-                part.state = IN_PROCESS
-                if img[self._sig["mc.spindle_running"]] and img[self._sig["mc.clamp_closed"]]:
-                    part.machining_s += scan_s
-                    if not part.machined and part.machining_s >= self.sc.machine.machining_time_s - 1e-9:
-                        part.machined = True
-                        self.m.geom_rgba[c.part_geoms[part.body]] = FINISHED_RGBA
-                        self.log(t, "INFO", "part_machined", f"part {part.id} machined")
+                self._in_machine(t, img, scan_s, part, 0)
                 continue
+            if more:
+                k = next((k for k, (mx, my, mz) in enumerate(more, 1)
+                          if math.hypot(px - mx, py - my) < 0.03 and abs(pz - mz - half_z) < 0.02),
+                         0)
+                if k:
+                    self._in_machine(t, img, scan_s, part, k)
+                    continue
             if where != "released" or not slots:   # only a released part lands on a slot
                 continue
             k, best = 0, math.inf
@@ -111,6 +128,18 @@ class PartFlow:
                     self.log(t, "INFO", "part_completed", f"part {part.id} on {self.n.pallet} slot {k}")
                 else:
                     self.scrap(t, part, "placed on the pallet unmachined")
+
+    def _in_machine(self, t: float, img, scan_s: float, part: Part, k: int) -> None:
+        """A part seated on machine k's fixture: machined while its spindle runs clamped."""
+        where, spindle, clamp, machining_s = self._fixtures[k]
+        part.where = where
+        part.state = IN_PROCESS
+        if img[spindle] and img[clamp]:
+            part.machining_s += scan_s
+            if not part.machined and part.machining_s >= machining_s - 1e-9:
+                part.machined = True
+                self.m.geom_rgba[self.cmap.part_geoms[part.body]] = FINISHED_RGBA
+                self.log(t, "INFO", "part_machined", f"part {part.id} machined")
 
     def _part_positions(self) -> list[list[float]]:
         """World positions (x, y, z) of the pool's bodies, m, by pool index: one slice of xpos

@@ -4,6 +4,9 @@ Once per PLC scan the plant samples sensors into digital and analogue inputs (`r
 applies the output image to actuators, the belt and the grasp welds (`apply_outputs`); between
 scans MuJoCo steps. The plant also keeps the cell's accounting of parts (released, where, machined,
 finished, scrapped), which a real cell's MES would keep: it reads positions, the controllers never.
+Every machining centre has the same I/O under its own name (`mc1.door_open`, `mc2.door_open`);
+the first machine's is read and written inline, the others' in a loop after it, so a cell with one
+machine pays nothing for the others.
 """
 
 from __future__ import annotations
@@ -30,6 +33,11 @@ PRESENCE_FRACTION = 0.5        # touch sensors: part present above half its weig
 SPINDLE_RUNNING_RAD_S = 50.0   # spindle running switch
 EYE_BLOCKED_FRACTION = 0.8     # photo-eye: beam shorter than 80 % of its clear length
 DROP_SETTLE_S = 1.0            # a part dropped in transfer falls this long, then goes out as scrap
+# A machine's signals, `<machine>.<key>`: its inputs in the order of the image's change records,
+# then its outputs.
+MACHINE_INPUTS = ("door_open", "door_closed", "clamp_open", "clamp_closed", "part_present",
+                  "spindle_running")
+MACHINE_SIGNALS = MACHINE_INPUTS + ("door_cmd", "clamp_cmd", "spindle_cmd", "lamp")
 LAMP_RGBA = {0: (0.2, 0.2, 0.2, 1), 1: (0.1, 0.85, 0.1, 1), 2: (1.0, 0.65, 0.0, 1),
              3: (0.9, 0.1, 0.1, 1)}
 
@@ -41,6 +49,11 @@ class Names:
     conveyor: str
     machine: str
     pallet: str
+    machines: tuple[str, ...] = ()   # every machining centre, the first is `machine`
+
+    @property
+    def all_machines(self) -> tuple[str, ...]:
+        return self.machines or (self.machine,)
 
 
 class Plant(PartFlow):
@@ -53,7 +66,7 @@ class Plant(PartFlow):
         self.sc = scenario
         self.home_q = np.array(cmap.home_q if home_q is None else home_q, dtype=float)
         self.n = Names(scenario.robot.name, scenario.conveyor.name, scenario.machine.name,
-                       scenario.pallet.name)
+                       scenario.pallet.name, tuple(mc.name for mc in scenario.all_machines))
         self.log = log or (lambda t, level, kind, detail: None)
         self.half = part_half_extents(scenario)
         self.ledger = Ledger(len(cmap.part_bodies))
@@ -80,8 +93,9 @@ class Plant(PartFlow):
         d.ctrl[c.robot_act] = self.home_q
         for i in range(len(c.part_bodies)):
             self._park(i)
-        d.ctrl[c.door_act] = c.door_range[1]
-        d.qpos[self.m.jnt_qposadr[self.m.actuator_trnid[c.door_act, 0]]] = c.door_range[1]
+        for mc in c.machines:
+            d.ctrl[mc.door_act] = mc.door_range[1]
+            d.qpos[self.m.jnt_qposadr[self.m.actuator_trnid[mc.door_act, 0]]] = mc.door_range[1]
         for tool in c.tools.values():
             d.ctrl[tool.actuator] = tool.ctrl_open
         mujoco.mj_forward(m, d)
@@ -117,6 +131,10 @@ class Plant(PartFlow):
             ("mc.clamp_open", mc), ("mc.clamp_closed", mc), ("mc.part_present", mc),
             ("mc.spindle_running", mc), ("mc.door_cmd", mc), ("mc.clamp_cmd", mc),
             ("mc.spindle_cmd", mc), ("mc.lamp", mc), ("pal.present", pal), ("pal.swap", pal))}
+        # Every machine's signals by key (`mc_sig[k]["spindle_running"]`); the first's are `_sig`.
+        self._mc_sig = [{key: f"{mm.name}.{key}" for key in MACHINE_SIGNALS} for mm in c.machines]
+        self._more_in, self._more_out = self._extra_machines()
+        self._fixtures = self._fixture_accounts()
         self._slot_sig = [f"{pal}.slot{k}" for k in range(len(c.slot_sites))]
         self._eye_blocked_at = EYE_BLOCKED_FRACTION * self._eye_clear
         self._present_n = PRESENCE_FRACTION * self._weight_n
@@ -126,7 +144,9 @@ class Plant(PartFlow):
         self._input_sig = tuple(
             [self._sig[key] for key in ("cv.part_present", "mc.door_open", "mc.door_closed",
                                         "mc.clamp_open", "mc.clamp_closed", "mc.part_present",
-                                        "mc.spindle_running", "pal.present")]
+                                        "mc.spindle_running")]
+            + [sig[key] for sig in self._mc_sig[1:] for key in MACHINE_INPUTS]
+            + [self._sig["pal.present"]]
             + self._slot_sig + [sig for _, _, grasp, opened, _ in self._tool_sig
                                 for sig in (grasp, opened)])
         self._part_body_ids = [int(b) for b in c.part_bodies]   # pool index -> MuJoCo body
@@ -135,16 +155,35 @@ class Plant(PartFlow):
                            if ids and ids == list(range(ids[0], ids[0] + len(ids))) else None)
         # Fixture and pallet slots are fixed to the world in every layout (static bodies): their
         # positions are read once; a moving one would be read every scan.
-        sites = [c.fixture_site, *np.asarray(c.slot_sites).tolist()]
+        sites = [mm.fixture_site for mm in c.machines] + np.asarray(c.slot_sites).tolist()
         self._sites_static = all(m.body_weldid[m.site_bodyid[int(i)]] == 0 for i in sites)
         self._site_cache = self._site_positions()
 
-    def _site_positions(self) -> tuple[tuple[float, float, float], list[tuple[float, float]]]:
-        """(fixture x, y, z) and the slots' (x, y), m."""
+    def _extra_machines(self) -> tuple[tuple[tuple, ...], tuple[tuple, ...]]:
+        """Per machine after the first: what `read_inputs` and `apply_outputs` use, as Python
+        numbers and signal names (the first machine's are the plant's own attributes)."""
+        m, c = self.m, self.cmap
+        ins, outs = [], []
+        for mm, sig in zip(c.machines[1:], self._mc_sig[1:]):
+            ins.append((mm.door_pos_adr, mm.clamp_pos_adr, mm.fixture_touch_adr,
+                        mm.spindle_vel_adr, float(mm.door_range[1]) - LIMIT_TOL_M,
+                        float(mm.door_range[0]) + LIMIT_TOL_M, float(mm.clamp_range[0]) + LIMIT_TOL_M,
+                        int(m.jnt_dofadr[m.actuator_trnid[mm.clamp_act, 0]]), mm.clamp_act))
+            outs.append((mm.door_act, mm.door_range, mm.clamp_act, mm.clamp_range, mm.spindle_act,
+                         float(m.actuator_ctrlrange[mm.spindle_act, 1]), mm.lamp_geom,
+                         sig["door_cmd"], sig["clamp_cmd"], sig["spindle_cmd"], sig["lamp"]))
+        self._more_lamp_shown: list[int | None] = [None] * len(outs)
+        return tuple(ins), tuple(outs)
+
+    def _site_positions(self) -> tuple[tuple[float, float, float], list[tuple[float, float]],
+                                       list[tuple[float, float, float]]]:
+        """(fixture x, y, z) of the first machine, the slots' (x, y) and (x, y, z) of the other
+        machines' fixtures, m."""
         d, c = self.d, self.cmap
         fx, fy, fz = d.site_xpos[c.fixture_site].tolist()
         slots = [(x, y) for x, y, _ in d.site_xpos[c.slot_sites].tolist()]
-        return (fx, fy, fz), slots
+        more = [tuple(d.site_xpos[mm.fixture_site].tolist()) for mm in c.machines[1:]]
+        return (fx, fy, fz), slots, more
 
     def _park(self, i: int) -> None:
         adr, dof = self.cmap.part_qpos[i], self.cmap.part_dof[i]
@@ -155,28 +194,34 @@ class Plant(PartFlow):
 
     def declare(self, img) -> None:
         """Declare the plant's inputs and outputs in the signal image."""
-        r, cv, mc, pal = self.n.robot, self.n.conveyor, self.n.machine, self.n.pallet
-        di = [(f"{cv}.part_present", "photo-eye at the pick position"),
-              (f"{mc}.door_open", "door open limit switch"),
-              (f"{mc}.door_closed", "door closed limit switch"),
-              (f"{mc}.clamp_closed", "fixture clamp closed switch"),
-              (f"{mc}.clamp_open", "fixture clamp open switch"),
-              (f"{mc}.part_present", "part-present switch in the fixture"),
-              (f"{mc}.spindle_running", "spindle speed switch"),
-              (f"{pal}.present", "a pallet is in place")]
+        r, cv, pal = self.n.robot, self.n.conveyor, self.n.pallet
+        machines = self.n.all_machines
+        di = [(f"{cv}.part_present", "photo-eye at the pick position")]
+        for mc in machines:
+            di += [(f"{mc}.door_open", "door open limit switch"),
+                   (f"{mc}.door_closed", "door closed limit switch"),
+                   (f"{mc}.clamp_closed", "fixture clamp closed switch"),
+                   (f"{mc}.clamp_open", "fixture clamp open switch"),
+                   (f"{mc}.part_present", "part-present switch in the fixture"),
+                   (f"{mc}.spindle_running", "spindle speed switch")]
+        di += [(f"{pal}.present", "a pallet is in place")]
         di += [(f"{pal}.slot{k}", f"part present in pallet slot {k}")
                for k in range(len(self.cmap.slot_sites))]
         for tool in self.cmap.tools:
             di += [(f"{r}.{tool}.grasp_ok", "grasp sensed"), (f"{r}.{tool}.open", "gripper open")]
         for name, doc in di:
             img.declare(name, "DI", False, doc)
-        do = [(f"{cv}.run", False, "conveyor run"), (f"{mc}.door_cmd", True, "door open (1) / close (0)"),
-              (f"{mc}.clamp_cmd", False, "clamp (1) / unclamp (0)"),
-              (f"{mc}.spindle_cmd", False, "spindle run"), (f"{pal}.swap", False, "swap the full pallet")]
+        do = [(f"{cv}.run", False, "conveyor run")]
+        for mc in machines:
+            do += [(f"{mc}.door_cmd", True, "door open (1) / close (0)"),
+                   (f"{mc}.clamp_cmd", False, "clamp (1) / unclamp (0)"),
+                   (f"{mc}.spindle_cmd", False, "spindle run")]
+        do += [(f"{pal}.swap", False, "swap the full pallet")]
         do += [(f"{r}.{tool}.close", False, "gripper close / vacuum on") for tool in self.cmap.tools]
         for name, initial, doc in do:
             img.declare(name, "DO", initial, doc)
-        img.declare(f"{mc}.lamp", "DO", 0, "status lamp: 0 off, 1 green, 2 amber, 3 red")
+        for mc in machines:
+            img.declare(f"{mc}.lamp", "DO", 0, "status lamp: 0 off, 1 green, 2 amber, 3 red")
 
     # ------------------------------------------------------------------ scan
     def robot_q(self) -> np.ndarray:
@@ -205,6 +250,8 @@ class Plant(PartFlow):
                   s[c.fixture_touch_adr] > self._present_n,
                   abs(s[c.spindle_vel_adr]) > SPINDLE_RUNNING_RAD_S,
                   self._swap_until is None]
+        if self._more_in:   # the other machines' inputs go before `pal.present`
+            values[7:7] = self._more_inputs(s)
         values += self._slot_eyes.read()
         ctrl = self.ctrl
         for name, tool, _, _, _ in self._tool_sig:
@@ -222,6 +269,20 @@ class Plant(PartFlow):
         commanded = float(self.ctrl[c.clamp_act]) > self._clamp_open_at
         return commanded and clamp > self._clamp_open_at and jaw_vel < 1e-3
 
+    def _more_inputs(self, s: list[float]) -> list[bool]:
+        """The inputs of the machines after the first, in `_input_sig` order (as `read_inputs`
+        samples the first's; `_clamp_closed` is its clamp switch)."""
+        out: list[bool] = []
+        qvel, ctrl, present = self.qvel, self.ctrl, self._present_n
+        for door_adr, clamp_adr, touch_adr, vel_adr, open_at, closed_at, clamp_open_at, dof, act \
+                in self._more_in:
+            door, clamp = s[door_adr], s[clamp_adr]
+            clamped = (float(ctrl[act]) > clamp_open_at and clamp > clamp_open_at
+                       and abs(float(qvel[dof])) < 1e-3)
+            out += (door >= open_at, door <= closed_at, clamp <= clamp_open_at, clamped,
+                    s[touch_adr] > present, abs(s[vel_adr]) > SPINDLE_RUNNING_RAD_S)
+        return out
+
     def apply_outputs(self, t: float, img, scan_s: float) -> None:
         """Apply the output image to the actuators, belt, lamp, grasp welds and pallet."""
         c, ctrl, k = self.cmap, self.ctrl, self._sig
@@ -234,6 +295,15 @@ class Plant(PartFlow):
         if lamp != self._lamp_shown:   # the colour is model data: write it when it changes
             self.m.geom_rgba[c.lamp_geom] = LAMP_RGBA.get(lamp, LAMP_RGBA[0])
             self._lamp_shown = lamp
+        for k, (door, door_range, clamp, clamp_range, spindle, spindle_hi, lamp_geom, door_sig,
+                clamp_sig, spindle_sig, lamp_sig) in enumerate(self._more_out):
+            ctrl[door] = door_range[1] if img[door_sig] else door_range[0]
+            ctrl[clamp] = clamp_range[1] if img[clamp_sig] else clamp_range[0]
+            ctrl[spindle] = spindle_hi if img[spindle_sig] else 0.0
+            lamp = int(img[lamp_sig])
+            if lamp != self._more_lamp_shown[k]:
+                self.m.geom_rgba[lamp_geom] = LAMP_RGBA.get(lamp, LAMP_RGBA[0])
+                self._more_lamp_shown[k] = lamp
         for name, _, _, _, close_sig in self._tool_sig:
             self._drive_tool(t, name, bool(img[close_sig]), scan_s)
         if img[k["pal.swap"]] and self._swap_until is None and self._pallet_full():

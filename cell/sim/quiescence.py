@@ -8,12 +8,12 @@ when, over the scan just run,
   bit-identical before and after the scan: no release, park, weld, belt or actuator command);
 - no dropped part is falling;
 - every degree of freedom is still: |qvel| below `vel_tol` (rad/s or m/s) and |qacc| below
-  `acc_tol`, except the spindle, which turns at a steady speed: within `SPINDLE_GAP_RAD_S` of
-  the speed its servo settles at (below).
+  `acc_tol`, except the spindles (one per machining centre), each of which turns at a steady
+  speed: within `SPINDLE_GAP_RAD_S` of the speed its servo settles at (below).
 Then MuJoCo is not stepped for that period: the clock advances by the same additions of the
 timestep that `mj_step` makes, the spindle angle by qvel * dt (its angle is observed by nothing;
 the speed switch reads its velocity), every other state stays as it is (sleeping parts stay
-bit-identical). The controllers still scan every period and the servo runs every path tick, so
+bit-identical); every machine's spindle alike. The controllers still scan every period and the servo runs every path tick, so
 every timer, timeout, accumulator and scheduled event (machine cycle end, arrivals, scenario
 events, pallet swap, part machining time) is met at the same scan as without skipping: the first
 scan that changes anything ends the coast and the physics resumes from the held state. What is
@@ -66,6 +66,9 @@ class Quiescence:
         self._sp_dof = int(m.jnt_dofadr[jnt])
         self._sp_qadr = int(m.jnt_qposadr[jnt])
         self.spindle_acc_tol = self._spindle_acc_tol(c.spindle_act)
+        # The other machines' spindles (dof, qpos address, acceleration tolerance), after the
+        # first (whose are the attributes above): none in a cell with one machine.
+        self._more_spindles = tuple(self._spindle(mm.spindle_act) for mm in c.machines[1:])
         self._dof_tree = np.asarray(m.dof_treeid)
         self._belt = int(c.belt_geom)
         self._robot_act = np.asarray(c.robot_act)
@@ -122,6 +125,8 @@ class Quiescence:
         # is the same (|v| >= 0, NaN propagates as in np.max), without a fancy-indexed copy.
         v = np.abs(self._qvel, out=self._vbuf)
         v[self._sp_dof] = 0.0
+        for dof, _, _ in self._more_spindles:
+            v[dof] = 0.0
         if float(_max(v)) >= self.vel_tol:
             return False
         # Sleeping trees keep a stale qacc (e.g. gravity) and are still by definition.
@@ -131,21 +136,36 @@ class Quiescence:
         a = np.abs(self._qacc.take(awake, out=self._abuf), out=self._abuf)
         if float(_max(a)) < self.acc_tol:
             return True
-        # Only the spindle may be above acc_tol: within its gap of its settled speed.
+        # Only a spindle may be above acc_tol: within its gap of its settled speed.
         sp = abs(float(self._qacc[self._sp_dof]))
         if not sp < self.spindle_acc_tol:
             return False
         pos = int(np.searchsorted(awake, self._sp_dof))   # the spindle's place among them
         if pos >= awake.size or awake[pos] != self._sp_dof:
-            return False      # the spindle sleeps: the unsteady dof is another one
-        a[pos] = 0.0
+            if not self._more_spindles:
+                return False      # the spindle sleeps: the unsteady dof is another one
+        else:
+            a[pos] = 0.0
+        for dof, _, tol in self._more_spindles:
+            if not abs(float(self._qacc[dof])) < tol:
+                return False
+            pos = int(np.searchsorted(awake, dof))
+            if pos < awake.size and awake[pos] == dof:
+                a[pos] = 0.0
         return float(_max(a)) < self.acc_tol
 
-    def _spindle_acc_tol(self, act: int) -> float:
+    def _spindle(self, act: int) -> tuple[int, int, float]:
+        """(dof, qpos address, acceleration tolerance) of the spindle driven by actuator `act`."""
+        jnt = int(self.m.actuator_trnid[act, 0])
+        dof = int(self.m.jnt_dofadr[jnt])
+        return dof, int(self.m.jnt_qposadr[jnt]), self._spindle_acc_tol(act, dof)
+
+    def _spindle_acc_tol(self, act: int, dof: int | None = None) -> float:
         """|w'| (rad/s^2) at which the spindle is SPINDLE_GAP_RAD_S from its settled speed:
         gap / tau, tau = M / c (module docstring). Without a velocity feedback (c <= 0) the
         spindle has no settled speed to be near: then it must be steady like any dof."""
-        m, d, dof = self.m, self.d, self._sp_dof
+        m, d = self.m, self.d
+        dof = self._sp_dof if dof is None else dof
         c = float(m.dof_damping[dof]) - float(m.actuator_biasprm[act, 2])
         e, col = np.zeros(m.nv), np.zeros(m.nv)
         e[dof] = 1.0
@@ -172,12 +192,14 @@ class Quiescence:
         return bool(np.array_equal(held, q_sp))
 
     def coast(self, k: int) -> None:
-        """Advance the clock by k timesteps without physics; the spindle turns at its speed."""
+        """Advance the clock by k timesteps without physics; each spindle turns at its speed."""
         d, dt = self.d, self.dt
         t = float(d.time)
         for _ in range(k):
             t += dt            # the same additions mj_step makes
         d.time = t
         d.qpos[self._sp_qadr] += float(d.qvel[self._sp_dof]) * dt * k
+        for dof, qadr, _ in self._more_spindles:
+            d.qpos[qadr] += float(d.qvel[dof]) * dt * k
         self.skipped_s += k * dt
         self.skipped_steps += k
