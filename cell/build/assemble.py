@@ -251,7 +251,8 @@ def check_footprints(scenario: Scenario) -> None:
         if scenario.safety.enabled and _across_fence(scenario, mine):
             raise ScenarioError(f"{file}: {key}: machine {mc.name} at {list(mc.xyz)} stands across "
                                 f"the safety fence (side {scenario.safety.fence_side_m:g} m around "
-                                f"{list(scenario.safety.fence_centre_xy)}); expected it clear of the fence line")
+                                f"{list(scenario.safety.fence_centre_xy)}); expected it clear of "
+                                "the fence line")
         others.append((f"machine {mc.name}", mine))
 
 

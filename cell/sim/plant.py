@@ -131,7 +131,8 @@ class Plant(PartFlow):
             ("mc.clamp_open", mc), ("mc.clamp_closed", mc), ("mc.part_present", mc),
             ("mc.spindle_running", mc), ("mc.door_cmd", mc), ("mc.clamp_cmd", mc),
             ("mc.spindle_cmd", mc), ("mc.lamp", mc), ("pal.present", pal), ("pal.swap", pal))}
-        # Every machine's signals by key (`mc_sig[k]["spindle_running"]`); the first's are `_sig`.
+        # Every machine's signals by key (`_mc_sig[k]["spindle_running"]`); the first's are also
+        # in `_sig` ("mc.spindle_running").
         self._mc_sig = [{key: f"{mm.name}.{key}" for key in MACHINE_SIGNALS} for mm in c.machines]
         self._more_in, self._more_out = self._extra_machines()
         self._fixtures = self._fixture_accounts()
@@ -167,7 +168,8 @@ class Plant(PartFlow):
         for mm, sig in zip(c.machines[1:], self._mc_sig[1:]):
             ins.append((mm.door_pos_adr, mm.clamp_pos_adr, mm.fixture_touch_adr,
                         mm.spindle_vel_adr, float(mm.door_range[1]) - LIMIT_TOL_M,
-                        float(mm.door_range[0]) + LIMIT_TOL_M, float(mm.clamp_range[0]) + LIMIT_TOL_M,
+                        float(mm.door_range[0]) + LIMIT_TOL_M,
+                        float(mm.clamp_range[0]) + LIMIT_TOL_M,
                         int(m.jnt_dofadr[m.actuator_trnid[mm.clamp_act, 0]]), mm.clamp_act))
             outs.append((mm.door_act, mm.door_range, mm.clamp_act, mm.clamp_range, mm.spindle_act,
                          float(m.actuator_ctrlrange[mm.spindle_act, 1]), mm.lamp_geom,
@@ -295,20 +297,26 @@ class Plant(PartFlow):
         if lamp != self._lamp_shown:   # the colour is model data: write it when it changes
             self.m.geom_rgba[c.lamp_geom] = LAMP_RGBA.get(lamp, LAMP_RGBA[0])
             self._lamp_shown = lamp
-        for k, (door, door_range, clamp, clamp_range, spindle, spindle_hi, lamp_geom, door_sig,
-                clamp_sig, spindle_sig, lamp_sig) in enumerate(self._more_out):
-            ctrl[door] = door_range[1] if img[door_sig] else door_range[0]
-            ctrl[clamp] = clamp_range[1] if img[clamp_sig] else clamp_range[0]
-            ctrl[spindle] = spindle_hi if img[spindle_sig] else 0.0
-            lamp = int(img[lamp_sig])
-            if lamp != self._more_lamp_shown[k]:
-                self.m.geom_rgba[lamp_geom] = LAMP_RGBA.get(lamp, LAMP_RGBA[0])
-                self._more_lamp_shown[k] = lamp
+        if self._more_out:
+            self._more_outputs(img)
         for name, _, _, _, close_sig in self._tool_sig:
             self._drive_tool(t, name, bool(img[close_sig]), scan_s)
         if img[k["pal.swap"]] and self._swap_until is None and self._pallet_full():
             self._swap_until = t + self.sc.pallet.swap_time_s
             self.log(t, "INFO", "pallet_swap", f"{pal} full: swapping ({self.sc.pallet.swap_time_s:g} s)")
+
+    def _more_outputs(self, img) -> None:
+        """The outputs of the machines after the first, as `apply_outputs` applies the first's."""
+        ctrl, shown = self.ctrl, self._more_lamp_shown
+        for i, (door, door_range, clamp, clamp_range, spindle, spindle_hi, lamp_geom, door_sig,
+                clamp_sig, spindle_sig, lamp_sig) in enumerate(self._more_out):
+            ctrl[door] = door_range[1] if img[door_sig] else door_range[0]
+            ctrl[clamp] = clamp_range[1] if img[clamp_sig] else clamp_range[0]
+            ctrl[spindle] = spindle_hi if img[spindle_sig] else 0.0
+            lamp = int(img[lamp_sig])
+            if lamp != shown[i]:   # the colour is model data: write it when it changes
+                self.m.geom_rgba[lamp_geom] = LAMP_RGBA.get(lamp, LAMP_RGBA[0])
+                shown[i] = lamp
 
     def _pallet_full(self) -> bool:
         return len(self._on_pallet()) >= len(self.cmap.slot_sites)

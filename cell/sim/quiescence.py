@@ -11,9 +11,9 @@ when, over the scan just run,
   `acc_tol`, except the spindles (one per machining centre), each of which turns at a steady
   speed: within `SPINDLE_GAP_RAD_S` of the speed its servo settles at (below).
 Then MuJoCo is not stepped for that period: the clock advances by the same additions of the
-timestep that `mj_step` makes, the spindle angle by qvel * dt (its angle is observed by nothing;
-the speed switch reads its velocity), every other state stays as it is (sleeping parts stay
-bit-identical); every machine's spindle alike. The controllers still scan every period and the servo runs every path tick, so
+timestep that `mj_step` makes, each spindle's angle by qvel * dt (its angle is observed by
+nothing; the speed switch reads its velocity), every other state stays as it is (sleeping parts
+stay bit-identical). The controllers still scan every period and the servo runs every path tick, so
 every timer, timeout, accumulator and scheduled event (machine cycle end, arrivals, scenario
 events, pallet swap, part machining time) is met at the same scan as without skipping: the first
 scan that changes anything ends the coast and the physics resumes from the held state. What is
