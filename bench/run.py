@@ -15,8 +15,9 @@ For the default scenario and the double-gripper one, in one process:
   the copy; the real run then steps the original, so the timed steps start from exactly the loop's
   states and controls; the loop's own time is that run's wall time less the copies and the raw
   steps, over the same simulated slice;
-- the cost as the work grows: the layout has one machine, so 1/2/4 machines cannot be measured
-  (said so in the output); instead 10, 50 and 200 parts in the system (a part pool of that size,
+- the cost as the work grows: 1, 2 and 3 machining centres served by the one robot
+  (scenarios robot_centred, robot_centred_2mc, robot_centred_3mc; four do not fit around one
+  arm6, said so in the output), and 10, 50 and 200 parts in the system (a part pool of that size,
   arrivals every 2 s and a belt queue of that size: the belt fills up to what it holds, the rest
   waits in the store asleep);
 - sweep scaling: the same set of short runs (different seeds) with 1 and 2 worker processes,
@@ -52,6 +53,13 @@ SHIFT_S = 28_800.0                     # an 8-hour shift, s (issue 6)
 SCENARIOS = ("robot_centred", "robot_centred_double")
 SWEEP_ARRIVAL_PERIOD_S = 2.0           # faster than any cycle: the belt queue fills
 TARGET_RTF = 480.0                     # issue 6: a shift in at most 60 s
+# Scenarios with 1, 2 and 3 machining centres around the robot, the rest as the default cell.
+MACHINE_SCENARIOS = {1: "robot_centred", 2: "robot_centred_2mc", 3: "robot_centred_3mc"}
+FOUR_MACHINES_NOTE = (
+    "4 machines: not measured: four machining centres do not fit around one arm6 with the "
+    "conveyor and the pallet (each front is 0.9 m wide about 0.55 m from the robot, some 78 "
+    "degrees of the circle; the build rejects overlapping machines). The lecture notes' answer "
+    "is a mobile robot on a rail, which this project does not build yet.")
 TARGET_OVERHEAD = 0.15                 # issue 6: loop at most 15 % over raw mj_step
 TARGET_SCALING = 1.9                   # issue 6: 1 -> 2 workers
 PROGRESS_CHUNK_S = 60.0               # simulated seconds between progress updates
@@ -195,6 +203,17 @@ def _table(results: dict[str, Any]) -> None:
                   f"{r['us_per_step_physics']:.1f}", f"{r['us_per_scan_logic']:.0f}",
                   f"{r['mean_awake_trees']:.1f}/{r['ntree']}", f"{r['mean_contacts']:.1f}")
     con.print(s)
+    m = Table(title="cost as the work grows (machines served by the robot)")
+    for col in ("machines", "parts done", "parts/h", "RTF", "us/step phys", "us/scan logic",
+                "awake trees", "contacts", "skipped"):
+        m.add_column(col, justify="right")
+    for r in results["machines_sweep"]:
+        m.add_row(str(r["machines"]), str(r["parts_completed"]),
+                  f"{3600.0 * r['parts_completed'] / r['sim_s']:.0f}", f"{r['rtf']:.1f}",
+                  f"{r['us_per_step_physics']:.1f}", f"{r['us_per_scan_logic']:.0f}",
+                  f"{r['mean_awake_trees']:.1f}/{r['ntree']}", f"{r['mean_contacts']:.1f}",
+                  f"{100 * r['skipped_s'] / r['sim_s']:.0f} %" if r["skip_quiescent"] else "off")
+    con.print(m)
     con.print(results["machines_note"])
     sc = results["scaling"]
     each = ", ".join(f"{a:.1f}/{b:.1f} s" for a, b in zip(sc["wall_1_s"], sc["wall_2_s"]))
@@ -243,6 +262,16 @@ def _picture(results: dict[str, Any], path: Path) -> None:
     bx.set_xlabel("parts in the system (belt queue, arrivals every 2 s)")
     bx.set_ylabel("wall s per simulated minute")
     bx.set_title("cost as the work grows")
+    machines = results["machines_sweep"]
+    if machines:
+        cx = bx.twiny()   # machines on a top axis over the same wall-time scale
+        n = [r["machines"] for r in machines]
+        cx.plot(n, [60.0 / r["rtf"] for r in machines], "^-", color="tab:red",
+                label="whole loop, by machines")
+        cx.set_xticks(n, [str(k) for k in n])
+        cx.set_xlim(min(n) - 0.5, max(n) + 0.5)
+        cx.set_xlabel("machines served by the robot", color="tab:red")
+        cx.legend(fontsize=8, loc="lower right")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -258,6 +287,8 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     ap.add_argument("--scenarios", nargs="*", default=list(SCENARIOS))
     ap.add_argument("--replay-s", type=float, default=120.0, help="slice of the raw mj_step replay")
     ap.add_argument("--parts", type=int, nargs="*", default=[10, 50, 200])
+    ap.add_argument("--machines", type=int, nargs="*", default=sorted(MACHINE_SCENARIOS),
+                    help="machining centres around the robot (scenarios of MACHINE_SCENARIOS)")
     ap.add_argument("--sweep-s", type=float, default=60.0, help="simulated seconds per sweep run")
     ap.add_argument("--sweep-runs", type=int, default=4)
     ap.add_argument("--sweep-reps", type=int, default=3, help="alternating 1/2-worker timings")
@@ -272,7 +303,7 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
                     "mujoco": mujoco.__version__, "platform": platform.platform()},
         "slice_s": slice_s, "extrapolated": not whole, "skip_quiescent": not args.no_skip,
         "targets": {"rtf": TARGET_RTF, "loop_overhead": TARGET_OVERHEAD, "scaling": TARGET_SCALING},
-        "runs": [], "parts_sweep": []}
+        "runs": [], "parts_sweep": [], "machines_sweep": []}
     for name in args.scenarios:
         r = _run(name, slice_s)
         rep = _replay(name, min(args.replay_s, slice_s))
@@ -287,8 +318,14 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
                  kind="periodic", period_s=SWEEP_ARRIVAL_PERIOD_S)
         r["parts"] = n
         results["parts_sweep"].append(r)
-    results["machines_note"] = ("1, 2, 4 machines: not measured: the layouts have one machining "
-                                "centre (cell.layout); the part sweep above grows the work instead.")
+    for n in args.machines:
+        if n not in MACHINE_SCENARIOS:
+            raise SystemExit(f"bench/run.py: --machines {n}: no scenario with {n} machines "
+                             f"(there are: {sorted(MACHINE_SCENARIOS)})")
+        r = _run(MACHINE_SCENARIOS[n], min(args.sweep_s * 2, slice_s))
+        r["machines"] = n
+        results["machines_sweep"].append(r)
+    results["machines_note"] = FOUR_MACHINES_NOTE
     seeds = list(range(1, args.sweep_runs + 1))
     load_avg = os.getloadavg()[0]   # other processes on the machine share the cores
     # The cores' speed drifts on this kind of machine (a virtual one: +-20 % within a minute), so

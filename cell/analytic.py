@@ -11,6 +11,14 @@ Double gripper, the machine cycle overlaps the robot's place-and-fetch:
     T = swap motion (unload .. load_retract) + close + open + 2 clamp
         + max(machine, outside motion (place .. wait_machine) + close + open)
 with machine = door close + machining time + spindle run-down + door open.
+
+Several machines, served in turn (controllers/sequences.py): in one round the robot visits each
+machine k once, for R_k = its robot work there (the travel to machine k, the moves and the grips);
+machine k stands idle, waiting for the robot, for S_k of it (single gripper: from cycle complete
+to the next cycle start, the whole visit; double gripper: the swap). The round takes the longer
+of the robot's work and the slowest machine's cycle, and yields one part per machine:
+    T = max(sum_k R_k, max_k (machine_k + S_k)) / N
+With one machine this is the formula above.
 """
 
 from __future__ import annotations
@@ -18,6 +26,8 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+
+from controllers.sequences import machine_job
 
 # Nominal element times, s (models/machining_centre/README.md "Measured",
 # models/gripper_parallel/README.md).
@@ -56,6 +66,8 @@ def cycle_start_q(rc: Any, double: bool) -> np.ndarray:
 def analytic_cycle(cell: Any) -> tuple[float, dict[str, float]]:
     """(cycle time s, breakdown by element) for the cell's steady state."""
     sc = cell.scenario
+    if len(sc.all_machines) > 1:
+        return _analytic_several(cell)
     rc = cell.robot
     close = sc.gripper.close_time_s
     machine = machine_element_s(sc.machine.machining_time_s)
@@ -86,3 +98,44 @@ def end_of_jobs(rc: Any, jobs: list[str], start: np.ndarray | None = None) -> np
         if plans:
             q = plans[-1].trajectory.q_end
     return q
+
+
+def _visit_jobs(machine: str, n: int, double: bool) -> tuple[list[str], list[str]]:
+    """(jobs of one visit at `machine` in the order they run, the jobs the machine waits for)."""
+    def mj(job: str) -> str:
+        return machine_job(job, machine, n)
+    swap = [mj("unload"), mj("unload_retract"), mj("load"), mj("load_retract")]
+    if double:
+        return [mj("wait_machine"), *swap, "place.0", "place_retract.0", "pick",
+                "pick_retract"], swap
+    visit = [mj("unload"), mj("unload_retract"), "place.0", "place_retract.0", "pick",
+             "pick_retract", mj("load"), mj("load_retract")]
+    return [mj("wait_machine"), *visit], visit
+
+
+def _analytic_several(cell: Any) -> tuple[float, dict[str, float]]:
+    """Round robin over N machines: see the module docstring."""
+    sc, rc = cell.scenario, cell.robot
+    machines = sc.all_machines
+    n = len(machines)
+    double = sc.gripper.kind == "double"
+    close = sc.gripper.close_time_s
+    clamp = 2 * CLAMP_TRAVEL_S
+    # Grips of one visit: close on and release the finished and the raw part.
+    grip = 2 * close + 2 * GRIPPER_OPEN_S
+    waiting_grip = (close + GRIPPER_OPEN_S) if double else grip   # the machine waits for these
+    visits = [_visit_jobs(mc.name, n, double) for mc in machines]
+    round_jobs = [j for jobs, _ in visits for j in jobs]
+    q = end_of_jobs(rc, round_jobs, end_of_jobs(rc, round_jobs))   # where a steady round starts
+    robot = 0.0
+    slowest = 0.0
+    for mc, (jobs, waited) in zip(machines, visits):
+        times = dict(zip(jobs, rc.plan_sequence(jobs, q)))
+        q = end_of_jobs(rc, jobs, q)
+        robot += sum(times.values()) + grip + clamp
+        slowest = max(slowest, machine_element_s(mc.machining_time_s)
+                      + sum(times[j] for j in waited) + waiting_grip + clamp)
+    total = max(robot, slowest) / n
+    return total, {"robot_round_s": robot, "machine_round_s": slowest,
+                   "gripper_s": grip * n, "clamp_s": clamp * n,
+                   "machine_s": max(machine_element_s(mc.machining_time_s) for mc in machines)}

@@ -89,19 +89,22 @@ def build_cell(scenario: Scenario, recorder=None) -> Cell:
         tcp_accel_mps2=rs.tcp_accel_mps2, path_rate_hz=scenario.run.path_rate_hz, home="home",
         zones=program.zones, timeout_s=rs.job_timeout_s, q_initial=program.points["home"])
     variant = "double" if scenario.gripper.kind == "double" else "single"
-    cell_cfg = CellConfig(robot=rs.name, machine=scenario.machine.name,
+    machines = scenario.all_machines
+    cell_cfg = CellConfig(robot=rs.name, machine=machines[0].name,
+                          machines=tuple(mc.name for mc in machines) if len(machines) > 1 else (),
                           conveyor=scenario.conveyor.name, pallet=scenario.pallet.name,
                           variant=variant, n_slots=len(cmap.slot_sites), name=scenario.name,
                           faults=FaultConfig(grasp_retries=scenario.gripper.grasp_retries,
-                                             machining_time_s=scenario.machine.machining_time_s,
+                                             machining_time_s=max(mc.machining_time_s
+                                                                  for mc in machines),
                                              grasp_timeout_s=scenario.faults.grasp_timeout_s,
                                              auto_recover_s=scenario.faults.auto_recover_s,
                                              debounce_s=scenario.faults.debounce_s,
                                              timeouts_s=dict(scenario.faults.interlock_timeouts_s)))
-    machine_cfg = MachineConfig(name=scenario.machine.name,
-                                machining_time_s=scenario.machine.machining_time_s,
-                                robot_zones=(f"{rs.name}.in_zone.{scenario.machine.name}",))
-    controllers = build_controllers(cell_cfg, machine_cfg)
+    machine_cfgs = [MachineConfig(name=mc.name, machining_time_s=mc.machining_time_s,
+                                  robot_zones=(f"{rs.name}.in_zone.{mc.name}",))
+                    for mc in machines]
+    controllers = build_controllers(cell_cfg, machine_cfgs)
     controllers.append(robot)
     safety = build_safety(scenario, cmap, program.tools, plant, robot, log)
     io_blocks = [safety.io] if safety is not None else []

@@ -23,7 +23,8 @@ def _bench():
 def test_bench_writes_every_figure(tmp_path: Path) -> None:
     out = tmp_path / "run.json"
     _bench().main(["--slice-s", "1.0", "--replay-s", "0.5", "--parts", "10", "--sweep-s", "0.5",
-                   "--sweep-runs", "2", "--sweep-reps", "1", "--json", str(out)])
+                   "--sweep-runs", "2", "--sweep-reps", "1", "--machines", "1", "2",
+                   "--json", str(out)])
     res = json.loads(out.read_text())
     assert [r["scenario"] for r in res["runs"]] == ["robot_centred", "robot_centred_double"]
     for r in res["runs"]:
@@ -35,5 +36,7 @@ def test_bench_writes_every_figure(tmp_path: Path) -> None:
     assert res["parts_sweep"][0]["parts"] == 10
     sc = res["scaling"]
     assert len(sc["speedups"]) == 1 and sc["speedup"] == sc["speedups"][0] > 0.0
-    assert "not measured" in res["machines_note"]
+    assert [r["machines"] for r in res["machines_sweep"]] == [1, 2]
+    assert res["machines_sweep"][1]["scenario"] == "robot_centred_2mc"
+    assert "4 machines: not measured" in res["machines_note"]
     assert out.with_suffix(".png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -1,0 +1,123 @@
+"""One robot serving several machining centres in MuJoCo (scenarios/robot_centred_2mc.toml).
+
+The cell controller serves the machines in turn (controllers/sequences.py). References from
+outside the code under test: the robot's job signal and each machine's own state signal in the
+signal log, the plant's part ledger, MuJoCo's contact list (the loop's watch), the analytic
+element-time estimate, and the one-machine cell of the same scenario otherwise.
+"""
+
+from __future__ import annotations
+
+import pytest
+from report_contract import UTILIZATION_KEYS, contract_problems
+
+from cell.runner import build_cell, run_cell, scenario_with
+from cell.scenario import load
+from controllers.sequences import required_jobs, table_for
+from controllers.cell_controller import CellConfig, CellController
+
+PARTS = 8                      # the first two parts fill the machines, then steady rounds
+ANALYTIC_BELOW_BY_AT_MOST = 0.15   # the element-time estimate leaves out handshakes and scans
+
+
+def _run(name: str, parts: int, **run_changes):
+    scenario = scenario_with(load(name), parts, None, None)
+    cell = build_cell(scenario)
+    return cell, run_cell(cell, parts, scenario.run.duration_s)
+
+
+@pytest.fixture(scope="module")
+def two():
+    return _run("robot_centred_2mc", PARTS)
+
+
+@pytest.fixture(scope="module")
+def one():
+    return _run("robot_centred", PARTS)
+
+
+def _changes(cell, signal: str) -> list[tuple[float, object]]:
+    return [(t, v) for t, n, v in cell.image.changes if n == signal]
+
+
+def test_every_part_is_finished_and_accounted_for(two) -> None:
+    cell, r = two
+    assert r["parts_completed"] == PARTS
+    assert r["parts_released"] == (r["parts_completed"] + r["parts_in_process"]
+                                   + r["parts_waiting"] + r["parts_scrapped"])
+    assert r["parts_scrapped"] == 0
+    assert r["contacts"] == [] and [e for e in r["events"] if e["kind"] == "collision"] == []
+    assert contract_problems(r) == []
+
+
+def test_the_robot_loads_the_machines_in_turn(two) -> None:
+    cell, _ = two
+    loads = [v for _, v in _changes(cell, "r1.job") if str(v).startswith("load.")]
+    assert len(loads) >= PARTS
+    assert loads == [("load.mc1", "load.mc2")[k % 2] for k in range(len(loads))]
+    unloads = [v for _, v in _changes(cell, "r1.job") if str(v).startswith("unload.")]
+    assert unloads == [("unload.mc1", "unload.mc2")[k % 2] for k in range(len(unloads))]
+    # Each machine ran its own cycles: its own controller's state log, in the image.
+    for mc in ("mc1", "mc2"):
+        running = [t for t, v in _changes(cell, f"{mc}.cycle_running") if v is True]
+        assert len(running) >= PARTS // 2 - 1
+    target = [v for _, v in _changes(cell, f"{cell.scenario.name}.target_machine")]
+    assert target[:4] == ["mc2", "mc1", "mc2", "mc1"]
+
+
+def _jobs_while_machining(cell, machine: str) -> list[int]:
+    """For each spindle-running span of `machine`: how many robot jobs started in it."""
+    log = _changes(cell, f"{machine}.spindle_running")
+    ons = [t for t, v in log if v is True]
+    offs = [t for t, v in log if v is False]
+    starts = [t for t, _ in _changes(cell, "r1.job")]
+    return [sum(a < t < b for t in starts) for a, b in zip(ons, offs)]
+
+
+def test_the_robot_works_while_a_machine_machines(one, two) -> None:
+    """The point of a second machine: the robot serves one while the other machines. With one
+    machine the robot waits at the door through every machining cycle."""
+    for mc in ("mc1", "mc2"):
+        spans = _jobs_while_machining(two[0], mc)
+        assert len(spans) >= PARTS // 2 - 1 and all(n >= 2 for n in spans)
+    assert set(_jobs_while_machining(one[0], "mc1")) == {0}
+    r = two[1]
+    assert set(r["utilization"]) == {"r1", "mc1", "cv1", "mc2"}
+    for row in r["utilization"].values():
+        assert sum(row[k] for k in UTILIZATION_KEYS) == pytest.approx(1.0, abs=1e-3)
+
+
+def test_two_machines_finish_parts_faster_than_one(one, two) -> None:
+    _, r1 = one
+    _, r2 = two
+    assert r2["cycle_time_s"]["mean"] < 0.9 * r1["cycle_time_s"]["mean"]
+    # The robot works more of the time and each machine waits for it longer.
+    assert r2["utilization"]["r1"]["busy"] > r1["utilization"]["r1"]["busy"]
+    assert r2["utilization"]["mc1"]["busy"] < r1["utilization"]["mc1"]["busy"]
+
+
+def test_the_analytic_estimate_is_just_below_the_simulated_cycle(two) -> None:
+    _, r = two
+    mean, analytic = r["cycle_time_s"]["mean"], r["analytic_cycle_time_s"]
+    assert (1.0 - ANALYTIC_BELOW_BY_AT_MOST) * mean < analytic < mean
+    b = r["analytic_breakdown_s"]
+    assert analytic == pytest.approx(max(b["robot_round_s"], b["machine_round_s"]) / 2)
+
+
+def test_the_timeline_has_a_lane_per_machine(two) -> None:
+    _, r = two
+    lanes = {iv["lane"]: iv["role"] for iv in r["timeline"]}
+    assert lanes == {"r1": "robot", "mc1": "machine", "mc2": "machine", "cv1": "conveyor",
+                     "pal1": "pallet"}
+
+
+@pytest.mark.parametrize("variant", ["single", "double"])
+def test_the_sequences_for_several_machines_are_sound(variant: str) -> None:
+    cfg = CellConfig(variant=variant, machines=("mc1", "mc2", "mc3"))
+    cell = CellController(cfg)   # the state machine checks its table when it is built
+    assert cell.sm.table is not table_for(variant, 1)
+    assert "next_machine" in {a for tr in cell.sm.table.transitions for a in tr.actions}
+    jobs = required_jobs(variant, 2, ("mc1", "mc2", "mc3"))
+    assert {"load.mc3", "unload_retract.mc2", "wait_machine.mc1"} <= set(jobs)
+    assert "load" not in jobs
+    assert required_jobs(variant, 2) == required_jobs(variant, 2, ("mc1",))
