@@ -15,9 +15,9 @@ For the default scenario and the double-gripper one, in one process:
   the copy; the real run then steps the original, so the timed steps start from exactly the loop's
   states and controls; the loop's own time is that run's wall time less the copies and the raw
   steps, over the same simulated slice;
-- the cost as the work grows: 1, 2 and 3 machining centres served by the one robot
-  (scenarios robot_centred, robot_centred_2mc, robot_centred_3mc; four do not fit around one
-  arm6, said so in the output), and 10, 50 and 200 parts in the system (a part pool of that size,
+- the cost as the work grows: 1 and 2 machining centres served by the one robot (scenarios
+  robot_centred, robot_centred_2mc; why not 4, nor 3, is said in the output), and 10, 50 and 200
+  parts in the system (a part pool of that size,
   arrivals every 2 s and a belt queue of that size: the belt fills up to what it holds, the rest
   waits in the store asleep);
 - sweep scaling: the same set of short runs (different seeds) with 1 and 2 worker processes,
@@ -53,13 +53,16 @@ SHIFT_S = 28_800.0                     # an 8-hour shift, s (issue 6)
 SCENARIOS = ("robot_centred", "robot_centred_double")
 SWEEP_ARRIVAL_PERIOD_S = 2.0           # faster than any cycle: the belt queue fills
 TARGET_RTF = 480.0                     # issue 6: a shift in at most 60 s
-# Scenarios with 1, 2 and 3 machining centres around the robot, the rest as the default cell.
-MACHINE_SCENARIOS = {1: "robot_centred", 2: "robot_centred_2mc", 3: "robot_centred_3mc"}
+# Scenarios with 1 and 2 machining centres around the robot, the rest as the default cell.
+MACHINE_SCENARIOS = {1: "robot_centred", 2: "robot_centred_2mc"}
 FOUR_MACHINES_NOTE = (
     "4 machines: not measured: four machining centres do not fit around one arm6 with the "
     "conveyor and the pallet (each front is 0.9 m wide about 0.55 m from the robot, some 78 "
-    "degrees of the circle; the build rejects overlapping machines). The lecture notes' answer "
-    "is a mobile robot on a rail, which this project does not build yet.")
+    "degrees of the circle; the build rejects overlapping machines). Three fit, but then the "
+    "pallet stands within 60 degrees of a machine and the arm's joint moves from that machine's "
+    "door to the pallet sweep its wrist into the machine's front (tried: collisions in every "
+    "placement of the pallet). The lecture notes' answer is a mobile robot on a rail, which this "
+    "project does not build yet.")
 TARGET_OVERHEAD = 0.15                 # issue 6: loop at most 15 % over raw mj_step
 TARGET_SCALING = 1.9                   # issue 6: 1 -> 2 workers
 PROGRESS_CHUNK_S = 60.0               # simulated seconds between progress updates

@@ -121,3 +121,34 @@ def test_the_sequences_for_several_machines_are_sound(variant: str) -> None:
     assert {"load.mc3", "unload_retract.mc2", "wait_machine.mc1"} <= set(jobs)
     assert "load" not in jobs
     assert required_jobs(variant, 2) == required_jobs(variant, 2, ("mc1",))
+
+
+# (case, edit of robot_centred_2mc.toml, words the one error line must contain)
+BAD_LAYOUTS = [
+    ("machine turned off the axes", (("xyz = [-0.80, 0.0, 0.0]\nyaw_deg = 0.0",
+                                      "xyz = [-0.6928, 0.40, 0.0]\nyaw_deg = -30.0"),
+                                     ("base_yaw_deg = -30.0", "base_yaw_deg = 0.0")),
+     ("machines[1].approach_clearance_m", "inside the robot zone of mc2", "multiple of 90")),
+    ("machines overlap", (("xyz = [-0.80, 0.0, 0.0]", "xyz = [-0.40, -0.60, 0.0]"),),
+     ("machines[1].xyz", "overlaps machine mc1")),
+    ("the same name twice", (('name = "mc2"', 'name = "mc1"'),), ("machines[1].name", "mc1")),
+    ("machine and machines", (("[pallet]", '[machine]\nname = "mc9"\n\n[pallet]'),),
+     ("machine, machines", "not both")),
+]
+
+
+@pytest.mark.parametrize("case,edits,words", BAD_LAYOUTS, ids=[c[0] for c in BAD_LAYOUTS])
+def test_a_bad_layout_is_one_line_and_exit_2(case, edits, words, tmp_path, capsys) -> None:
+    from cell.cli import main
+    from cell.scenario.loader import SCENARIOS_DIR
+    text = (SCENARIOS_DIR / "robot_centred_2mc.toml").read_text()
+    for old, new in edits:
+        assert old in text
+        text = text.replace(old, new, 1)
+    path = tmp_path / "layout.toml"
+    path.write_text(text)
+    assert main(["check", str(path)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and str(path) in err[0]
+    for word in words:
+        assert word in err[0]

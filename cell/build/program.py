@@ -139,7 +139,31 @@ def build_program(scenario: Scenario, cmap: CellMap) -> Program:
     jobs = _teach(_jobs(scenario, len(cmap.slot_sites), machines), robot, tools, points, keys,
                   scenario)
     zones = {mmap.name: _machine_zone(cmap, data, mmap.name) for mmap in cmap.machines}
+    _check_approaches_clear(scenario, cmap, points, zones)
     return Program(robot=robot, tools=tools, points=points, jobs=jobs, zones=zones)
+
+
+def _check_approaches_clear(scenario: Scenario, cmap: CellMap, points: dict[str, np.ndarray],
+                            zones: dict[str, tuple[np.ndarray, np.ndarray]]) -> None:
+    """Each machine's approach point must be outside every machine's robot zone: the robot waits
+    there with the door closing, and the machine closes its door only with the robot clear.
+
+    A zone is the world-axis box around a machine's enclosure, so a machine turned off the world
+    axes gets a larger box, which can swallow its approach point; the cell would then stop at
+    `robot_clear`. Said at build, naming the key, instead.
+    """
+    n = len(cmap.machines)
+    for k, mmap in enumerate(cmap.machines):
+        key = f"machines[{k}]" if scenario.machines else "machine"
+        p = points[machine_job("mc_approach", mmap.name, n)][:3, 3]
+        for other, (lo, hi) in zones.items():
+            if np.all(p >= lo) and np.all(p <= hi):
+                raise ScenarioError(
+                    f"{scenario.source or scenario.name}: {key}.approach_clearance_m: the approach "
+                    f"point of {mmap.name} at {np.round(p, 3).tolist()} lies inside the robot zone "
+                    f"of {other} (world box {np.round(lo, 3).tolist()} .. "
+                    f"{np.round(hi, 3).tolist()}); expected it clear: raise the clearance, or turn "
+                    "the machine to a multiple of 90 degrees (zones are boxes along the world axes)")
 
 
 def _machine_points(m: mujoco.MjModel, data: mujoco.MjData, mmap: MachineMap, clearance_m: float,
