@@ -52,14 +52,18 @@ def machine_element_s(machining_time_s: float) -> float:
     return 2 * DOOR_TRAVEL_S + machining_time_s + SPINDLE_RUNDOWN_S
 
 
-def cycle_jobs(double: bool) -> tuple[str, ...]:
-    """The robot jobs of one steady cycle, in order."""
+def cycle_jobs(double: bool, machines: tuple[str, ...] = ()) -> tuple[str, ...]:
+    """The robot jobs of one steady cycle, in order; with several `machines`, of one round (a
+    visit to each machine in turn)."""
+    if len(machines) > 1:
+        return tuple(j for m in machines for j in _visit_jobs(m, len(machines), double)[0])
     return DOUBLE_CYCLE_JOBS if double else SINGLE_CYCLE_JOBS
 
 
-def cycle_start_q(rc: Any, double: bool) -> np.ndarray:
-    """Joint vector at which a steady cycle's first job starts (where the last one ends)."""
-    jobs = cycle_jobs(double)
+def cycle_start_q(rc: Any, double: bool, machines: tuple[str, ...] = ()) -> np.ndarray:
+    """Joint vector at which a steady cycle's (or round's) first job starts (where the last one
+    ends)."""
+    jobs = cycle_jobs(double, machines)
     return end_of_jobs(rc, list(jobs), end_of_jobs(rc, list(jobs)))
 
 
@@ -125,8 +129,7 @@ def _analytic_several(cell: Any) -> tuple[float, dict[str, float]]:
     grip = 2 * close + 2 * GRIPPER_OPEN_S
     waiting_grip = (close + GRIPPER_OPEN_S) if double else grip   # the machine waits for these
     visits = [_visit_jobs(mc.name, n, double) for mc in machines]
-    round_jobs = [j for jobs, _ in visits for j in jobs]
-    q = end_of_jobs(rc, round_jobs, end_of_jobs(rc, round_jobs))   # where a steady round starts
+    q = cycle_start_q(rc, double, tuple(mc.name for mc in machines))
     robot = 0.0
     slowest = 0.0
     for mc, (jobs, waited) in zip(machines, visits):

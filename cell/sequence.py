@@ -34,10 +34,11 @@ def robot_cycle_table(cell: Cell) -> str:
     """The robot jobs of one steady cycle, each move with its planned time (s)."""
     rc = cell.robot
     double = cell.scenario.gripper.kind == "double"
-    q = cycle_start_q(rc, double)
+    machines = tuple(mc.name for mc in cell.scenario.all_machines)
+    q = cycle_start_q(rc, double, machines)
     rows: list[tuple[str, str, str, str, str]] = []
     total = 0.0
-    for name in cycle_jobs(double):
+    for name in cycle_jobs(double, machines):
         job = rc.jobs[name]
         try:
             plans = rc.planner.plan_job(job, q)
@@ -55,11 +56,12 @@ def robot_cycle_table(cell: Cell) -> str:
     header = ("job", "tool", "move", "to point", "time s")
     widths = [max(len(r[i]) for r in [header, *rows]) for i in range(5)]
     fmt = "  ".join("{:<%d}" % w for w in widths[:4]) + "  {:>%d}" % widths[4]
-    lines = [f"robot {rc.name}: jobs of one steady cycle (each planned from the end of the one "
-             f"before; joints ({_deg(cycle_start_q(rc, double))}) deg at the start)",
+    what = "cycle" if len(machines) == 1 else f"round of the {len(machines)} machines"
+    lines = [f"robot {rc.name}: jobs of one steady {what} (each planned from the end of the one "
+             f"before; joints ({_deg(cycle_start_q(rc, double, machines))}) deg at the start)",
              fmt.format(*header), "  ".join("-" * w for w in widths)]
     lines += [fmt.format(*r).rstrip() for r in rows]
-    lines.append(f"robot motion in one cycle: {total:.3f} s")
+    lines.append(f"robot motion in one {what.split(' ')[0]}: {total:.3f} s")
     return "\n".join(lines)
 
 

@@ -152,3 +152,14 @@ def test_a_bad_layout_is_one_line_and_exit_2(case, edits, words, tmp_path, capsy
     assert len(err) == 1 and str(path) in err[0]
     for word in words:
         assert word in err[0]
+
+
+def test_workcell_sequence_shows_a_round_of_the_machines(capsys) -> None:
+    from cell.cli import main
+    assert main(["sequence", "robot_centred_2mc"]) == 0
+    out = capsys.readouterr().out
+    assert "cell (single gripper, 2 machines)" in out
+    assert "jobs of one steady round of the 2 machines" in out
+    for job in ("wait_machine.mc1", "unload.mc1", "load.mc2", "load_retract.mc2"):
+        assert f"job {job} " in out
+    assert "robot_round_s" in out and "machine_round_s" in out
