@@ -8,6 +8,8 @@ element-time estimate, and the one-machine cell of the same scenario otherwise.
 
 from __future__ import annotations
 
+import dataclasses
+
 import pytest
 from report_contract import UTILIZATION_KEYS, contract_problems
 
@@ -20,8 +22,11 @@ PARTS = 8                      # the first two parts fill the machines, then ste
 ANALYTIC_BELOW_BY_AT_MOST = 0.15   # the element-time estimate leaves out handshakes and scans
 
 
-def _run(name: str, parts: int, **run_changes):
+def _run(name: str, parts: int, gripper: str | None = None):
     scenario = scenario_with(load(name), parts, None, None)
+    if gripper is not None:
+        scenario = dataclasses.replace(scenario, gripper=dataclasses.replace(scenario.gripper,
+                                                                             kind=gripper))
     cell = build_cell(scenario)
     return cell, run_cell(cell, parts, scenario.run.duration_s)
 
@@ -29,6 +34,11 @@ def _run(name: str, parts: int, **run_changes):
 @pytest.fixture(scope="module")
 def two():
     return _run("robot_centred_2mc", PARTS)
+
+
+@pytest.fixture(scope="module")
+def two_double():
+    return _run("robot_centred_2mc", PARTS, gripper="double")
 
 
 @pytest.fixture(scope="module")
@@ -40,8 +50,9 @@ def _changes(cell, signal: str) -> list[tuple[float, object]]:
     return [(t, v) for t, n, v in cell.image.changes if n == signal]
 
 
-def test_every_part_is_finished_and_accounted_for(two) -> None:
-    cell, r = two
+@pytest.mark.parametrize("which", ["two", "two_double"])
+def test_every_part_is_finished_and_accounted_for(which: str, request) -> None:
+    cell, r = request.getfixturevalue(which)
     assert r["parts_completed"] == PARTS
     assert r["parts_released"] == (r["parts_completed"] + r["parts_in_process"]
                                    + r["parts_waiting"] + r["parts_scrapped"])
@@ -96,8 +107,28 @@ def test_two_machines_finish_parts_faster_than_one(one, two) -> None:
     assert r2["utilization"]["mc1"]["busy"] < r1["utilization"]["mc1"]["busy"]
 
 
-def test_the_analytic_estimate_is_just_below_the_simulated_cycle(two) -> None:
-    _, r = two
+def test_the_double_gripper_swaps_at_each_machine_in_turn(two_double) -> None:
+    cell, r = two_double
+    jobs = [str(v) for _, v in _changes(cell, "r1.job")]
+    unloads = [k for k, j in enumerate(jobs) if j.startswith("unload.")]
+    assert len(unloads) >= PARTS - 2
+    for n, k in enumerate(unloads):
+        mc = ("mc1", "mc2")[n % 2]
+        # unload with B, then straight in with the raw part in A: the swap
+        assert jobs[k:k + 4] == [f"unload.{mc}", f"unload_retract.{mc}", f"load.{mc}",
+                                 f"load_retract.{mc}"]
+    # Two machines beat the one-machine double-gripper cell's element-time estimate (14.5 s).
+    assert r["cycle_time_s"]["mean"] < _one_machine_double_estimate_s()
+
+
+def _one_machine_double_estimate_s() -> float:
+    from cell.analytic import analytic_cycle
+    return analytic_cycle(build_cell(scenario_with(load("robot_centred_double"), 1, None, None)))[0]
+
+
+@pytest.mark.parametrize("which", ["two", "two_double"])
+def test_the_analytic_estimate_is_just_below_the_simulated_cycle(which: str, request) -> None:
+    _, r = request.getfixturevalue(which)
     mean, analytic = r["cycle_time_s"]["mean"], r["analytic_cycle_time_s"]
     assert (1.0 - ANALYTIC_BELOW_BY_AT_MOST) * mean < analytic < mean
     b = r["analytic_breakdown_s"]
@@ -127,7 +158,7 @@ def test_the_sequences_for_several_machines_are_sound(variant: str) -> None:
 BAD_LAYOUTS = [
     ("machine turned off the axes", (("xyz = [-0.80, 0.0, 0.0]\nyaw_deg = 0.0",
                                       "xyz = [-0.6928, 0.40, 0.0]\nyaw_deg = -30.0"),
-                                     ("base_yaw_deg = -30.0", "base_yaw_deg = 0.0")),
+                                     ("base_yaw_deg = 30.0", "base_yaw_deg = 0.0")),
      ("machines[1].approach_clearance_m", "inside the robot zone of mc2", "multiple of 90")),
     ("machines overlap", (("xyz = [-0.80, 0.0, 0.0]", "xyz = [-0.40, -0.60, 0.0]"),),
      ("machines[1].xyz", "overlaps machine mc1")),
