@@ -194,3 +194,32 @@ def test_workcell_sequence_shows_a_round_of_the_machines(capsys) -> None:
     for job in ("wait_machine.mc1", "unload.mc1", "load.mc2", "load_retract.mc2"):
         assert f"job {job} " in out
     assert "robot_round_s" in out and "machine_round_s" in out
+
+
+def test_a_fault_of_the_second_machine_is_alarmed_and_recovered() -> None:
+    from cell.scenario.events import EventSpec
+    scenario = scenario_with(load("robot_centred_2mc"), 6, None, None)
+    fault = EventSpec(t_s=30.0, kind="machine_fault", target="mc2", duration_s=8.0)
+    scenario = dataclasses.replace(scenario, events=(fault,))
+    cell = build_cell(scenario)
+    r = run_cell(cell, 6, scenario.run.duration_s)
+    assert r["parts_completed"] == 6 and r["parts_scrapped"] == 0
+    assert r["parts_released"] == (r["parts_completed"] + r["parts_in_process"]
+                                   + r["parts_waiting"] + r["parts_scrapped"])
+    [alarm] = r["faults"]["alarms"]
+    assert alarm["name"] == "machine_fault" and alarm["detail"].startswith("mc2:")
+    assert alarm["t_on"] == pytest.approx(30.0, abs=0.02)
+    assert alarm["t_off"] == pytest.approx(38.0, abs=0.02)
+    # mc2's own lamp went red (3) and back; mc1's never did.
+    assert 3 in [v for _, v in _changes(cell, "mc2.lamp")]
+    assert 3 not in [v for _, v in _changes(cell, "mc1.lamp")]
+
+
+def test_an_intrusion_stops_the_cell_of_two_machines_and_it_resumes() -> None:
+    base = load("safety_intrusion")
+    scenario = scenario_with(load("robot_centred_2mc"), 6, None, None)
+    scenario = dataclasses.replace(scenario, safety=base.safety, events=base.events)
+    r = run_cell(build_cell(scenario), 6, scenario.run.duration_s)
+    assert r["parts_completed"] == 6 and r["parts_scrapped"] == 0
+    assert r["safety"]["stops"] == 1 and r["safety"]["time_lost_s"]["protective_stop"] > 1.0
+    assert r["contacts"] == []
