@@ -223,3 +223,41 @@ def test_an_intrusion_stops_the_cell_of_two_machines_and_it_resumes() -> None:
     assert r["parts_completed"] == 6 and r["parts_scrapped"] == 0
     assert r["safety"]["stops"] == 1 and r["safety"]["time_lost_s"]["protective_stop"] > 1.0
     assert r["contacts"] == []
+
+
+def test_the_recording_has_both_machines(tmp_path) -> None:
+    """Read back with Rerun's reader: each machine's state series and signals, both lamps."""
+    from cell.recording.geometry import GEOM_KIND
+    from cell.recording.paths import geom_entity, signal_entity
+    from cell.recording.readback import read_recording
+    from cell.sim.plant import LAMP_RGBA
+    import cell.recording.session as session
+    from cell.runner import run_scenario
+    caught = {}
+    real = session.finish_recording
+
+    def finish(cell, recorder, report, rrd):
+        caught["cell"] = cell
+        return real(cell, recorder, report, rrd)
+
+    path = tmp_path / "two.rrd"
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(session, "finish_recording", finish)
+        run_scenario("robot_centred_2mc", parts=1, rrd=str(path))
+    cell, rec = caught["cell"], read_recording(path)
+    for mc in ("mc1", "mc2"):
+        changes = _changes(cell, f"{mc}.state")
+        _, states = rec.series(f"/state/{mc}", "TextLog:text")
+        assert len(changes) > 2 and states[1:] == [v for _, v in changes]
+        _, rows = rec.series(signal_entity(f"{mc}.door_closed"), "Scalars:scalars")
+        assert len(rows) == len(_changes(cell, f"{mc}.door_closed")) + 1
+    m = cell.cmap.model
+    r, g, b, a = (int(round(c * 255)) for c in LAMP_RGBA[1])
+    green = (r << 24) | (g << 16) | (b << 8) | a
+    for mmap in cell.cmap.machines:   # each lamp is shown green 0.1 s after it turned green
+        lamp = int(mmap.lamp_geom)
+        component = {"box": "Boxes3D:colors", "cylinder": "Cylinders3D:colors",
+                     "sphere": "Ellipsoids3D:colors"}[GEOM_KIND[int(m.geom_type[lamp])]]
+        on = [t for t, v in _changes(cell, f"{mmap.name}.lamp") if v == 1]
+        assert on and all(rec.latest_at(geom_entity(m, lamp), component, t + 0.1) == green
+                          for t in on)
