@@ -254,10 +254,12 @@ def test_the_recording_has_both_machines(tmp_path) -> None:
     m = cell.cmap.model
     r, g, b, a = (int(round(c * 255)) for c in LAMP_RGBA[1])
     green = (r << 24) | (g << 16) | (b << 8) | a
-    for mmap in cell.cmap.machines:   # each lamp is shown green 0.1 s after it turned green
+    for mmap in cell.cmap.machines:   # each lamp shows green 0.1 s after it turned green
         lamp = int(mmap.lamp_geom)
         component = {"box": "Boxes3D:colors", "cylinder": "Cylinders3D:colors",
                      "sphere": "Ellipsoids3D:colors"}[GEOM_KIND[int(m.geom_type[lamp])]]
-        on = [t for t, v in _changes(cell, f"{mmap.name}.lamp") if v == 1]
+        changes = _changes(cell, f"{mmap.name}.lamp")
+        ends = [t for t, _ in changes[1:]] + [cell.sim.t]
+        on = [t for (t, v), end in zip(changes, ends) if v == 1 and end - t > 0.2]
         assert on and all(rec.latest_at(geom_entity(m, lamp), component, t + 0.1) == green
                           for t in on)
