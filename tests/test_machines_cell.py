@@ -263,3 +263,17 @@ def test_the_recording_has_both_machines(tmp_path) -> None:
         on = [t for (t, v), end in zip(changes, ends) if v == 1 and end - t > 0.2]
         assert on and all(rec.latest_at(geom_entity(m, lamp), component, t + 0.1) == green
                           for t in on)
+
+
+def test_two_runs_of_the_two_machine_cell_are_identical() -> None:
+    """Deterministic (DESIGN.md) with several machines too: reports and signal logs equal."""
+    wall = {"wall_time_s", "realtime_factor", "timing_s"}
+    out = []
+    for _ in range(2):
+        scenario = scenario_with(load("robot_centred_2mc"), 0, 30.0, 3)
+        cell = build_cell(scenario)
+        report = run_cell(cell, 0, 30.0)
+        out.append(({k: v for k, v in report.items() if k not in wall}, list(cell.image.changes)))
+    (ra, ca), (rb, cb) = out
+    assert ra == rb and ca == cb
+    assert len(ca) > 100 and {n for _, n, _ in ca} >= {"mc2.door_closed", "r1.in_zone.mc2"}
