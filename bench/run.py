@@ -231,7 +231,7 @@ def _picture(results: dict[str, Any], path: Path) -> None:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4.2), width_ratios=(1.3, 1))
+    fig, (ax, bx, cx) = plt.subplots(1, 3, figsize=(15, 4.2), width_ratios=(1.3, 1, 0.8))
     parts = ("physics", "controllers", "signals", "recording", "loop")
     colours = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:gray")
     runs = results["runs"]
@@ -267,14 +267,20 @@ def _picture(results: dict[str, Any], path: Path) -> None:
     bx.set_title("cost as the work grows")
     machines = results["machines_sweep"]
     if machines:
-        cx = bx.twiny()   # machines on a top axis over the same wall-time scale
         n = [r["machines"] for r in machines]
-        cx.plot(n, [60.0 / r["rtf"] for r in machines], "^-", color="tab:red",
-                label="whole loop, by machines")
+        cx.plot(n, [60.0 / r["rtf"] for r in machines], "o-", label="whole loop")
+        cx.plot(n, [60.0 * r["split_s"]["physics"] / r["sim_s"] for r in machines], "s--",
+                label="physics")
+        for r in machines:
+            cx.annotate(f"{3600.0 * r['parts_completed'] / r['sim_s']:.0f} parts/h",
+                        (r["machines"], 60.0 / r["rtf"]), textcoords="offset points",
+                        xytext=(0, 6), ha="center", fontsize=8)
         cx.set_xticks(n, [str(k) for k in n])
         cx.set_xlim(min(n) - 0.5, max(n) + 0.5)
-        cx.set_xlabel("machines served by the robot", color="tab:red")
-        cx.legend(fontsize=8, loc="lower right")
+        cx.legend(fontsize=8)
+    cx.set_xlabel("machines served by the robot")
+    cx.set_ylabel("wall s per simulated minute")
+    cx.set_title("cost as machines are added")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
