@@ -253,37 +253,38 @@ def _picture(results: dict[str, Any], path: Path) -> None:
     ax.set_title(f"where the time goes ({'shift' if not results['extrapolated'] else 'slice'} of "
                  f"{results['slice_s']:g} s)")
     ax.legend(fontsize=8, loc="upper left")
-    sweep = results["parts_sweep"]
-    if sweep:
-        n = [r["parts"] for r in sweep]
-        bx.plot(n, [60.0 / r["rtf"] for r in sweep], "o-", label="whole loop")
-        bx.plot(n, [60.0 * r["split_s"]["physics"] / r["sim_s"] for r in sweep], "s--",
-                label="physics")
-        bx.set_xscale("log")
-        bx.set_xticks(n, [str(k) for k in n])
-        bx.legend(fontsize=8)
-    bx.set_xlabel("parts in the system (belt queue, arrivals every 2 s)")
-    bx.set_ylabel("wall s per simulated minute")
-    bx.set_title("cost as the work grows")
-    machines = results["machines_sweep"]
-    if machines:
-        n = [r["machines"] for r in machines]
-        cx.plot(n, [60.0 / r["rtf"] for r in machines], "o-", label="whole loop")
-        cx.plot(n, [60.0 * r["split_s"]["physics"] / r["sim_s"] for r in machines], "s--",
-                label="physics")
-        for r in machines:
-            cx.annotate(f"{3600.0 * r['parts_completed'] / r['sim_s']:.0f} parts/h",
-                        (r["machines"], 60.0 / r["rtf"]), textcoords="offset points",
-                        xytext=(0, 6), ha="center", fontsize=8)
-        cx.set_xticks(n, [str(k) for k in n])
+    _cost_panel(bx, results["parts_sweep"], "parts",
+                "parts in the system (belt queue, arrivals every 2 s)", "cost as the work grows",
+                log=True)
+    _cost_panel(cx, results["machines_sweep"], "machines", "machines served by the robot",
+                "cost as machines are added")
+    for r in results["machines_sweep"]:
+        cx.annotate(f"{3600.0 * r['parts_completed'] / r['sim_s']:.0f} parts/h",
+                    (r["machines"], 60.0 / r["rtf"]), textcoords="offset points",
+                    xytext=(0, 6), ha="center", fontsize=8)
+    if results["machines_sweep"]:
+        n = [r["machines"] for r in results["machines_sweep"]]
         cx.set_xlim(min(n) - 0.5, max(n) + 0.5)
-        cx.legend(fontsize=8)
-    cx.set_xlabel("machines served by the robot")
-    cx.set_ylabel("wall s per simulated minute")
-    cx.set_title("cost as machines are added")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def _cost_panel(ax: Any, rows: list[dict[str, Any]], key: str, xlabel: str, title: str,
+                log: bool = False) -> None:
+    """Wall seconds per simulated minute, whole loop and physics, against `row[key]`."""
+    if log:
+        ax.set_xscale("log")
+    if rows:
+        n = [r[key] for r in rows]
+        ax.plot(n, [60.0 / r["rtf"] for r in rows], "o-", label="whole loop")
+        ax.plot(n, [60.0 * r["split_s"]["physics"] / r["sim_s"] for r in rows], "s--",
+                label="physics")
+        ax.set_xticks(n, [str(k) for k in n])
+        ax.legend(fontsize=8)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("wall s per simulated minute")
+    ax.set_title(title)
 
 
 def main(argv: list[str] | None = None) -> dict[str, Any]:
