@@ -62,13 +62,8 @@ class Quiescence:
         m, d, c = plant.m, plant.d, plant.cmap
         self.m, self.d = m, d
         self.dt = float(m.opt.timestep)
-        jnt = int(m.actuator_trnid[c.spindle_act, 0])
-        self._sp_dof = int(m.jnt_dofadr[jnt])
-        self._sp_qadr = int(m.jnt_qposadr[jnt])
-        self.spindle_acc_tol = self._spindle_acc_tol(c.spindle_act)
-        # The other machines' spindles (dof, qpos address, acceleration tolerance), after the
-        # first (whose are the attributes above): none in a cell with one machine.
-        self._more_spindles = tuple(self._spindle(mm.spindle_act) for mm in c.machines[1:])
+        # Every machine's spindle: (dof, qpos address, acceleration tolerance), in machine order.
+        self._spindles = [self._spindle(mm.spindle_act) for mm in c.machines]
         self._dof_tree = np.asarray(m.dof_treeid)
         self._belt = int(c.belt_geom)
         self._robot_act = np.asarray(c.robot_act)
@@ -86,6 +81,31 @@ class Quiescence:
         self._snap: tuple[Any, ...] = ()
         self.skipped_s = 0.0       # simulated time coasted, s
         self.skipped_steps = 0     # physics steps not taken
+
+    @property
+    def _sp_dof(self) -> int:
+        """The first machine's spindle dof."""
+        return self._spindles[0][0]
+
+    @property
+    def _sp_qadr(self) -> int:
+        """The first machine's spindle qpos address."""
+        return self._spindles[0][1]
+
+    @property
+    def spindle_acc_tol(self) -> float:
+        """|w'| (rad/s^2) under which the first machine's spindle counts as steady."""
+        return self._spindles[0][2]
+
+    @spindle_acc_tol.setter
+    def spindle_acc_tol(self, tol: float) -> None:
+        dof, qadr, _ = self._spindles[0]
+        self._spindles[0] = (dof, qadr, float(tol))
+
+    @property
+    def _more_spindles(self) -> tuple[tuple[int, int, float], ...]:
+        """The spindles of the machines after the first."""
+        return tuple(self._spindles[1:])
 
     def before_scan(self, img: Any) -> None:
         """Snapshot the state the scan may change (only when no trajectory is active)."""
@@ -124,8 +144,7 @@ class Quiescence:
         # max |qvel| over all dofs but the spindle: with the spindle's entry set to 0 the maximum
         # is the same (|v| >= 0, NaN propagates as in np.max), without a fancy-indexed copy.
         v = np.abs(self._qvel, out=self._vbuf)
-        v[self._sp_dof] = 0.0
-        for dof, _, _ in self._more_spindles:
+        for dof, _, _ in self._spindles:
             v[dof] = 0.0
         if float(_max(v)) >= self.vel_tol:
             return False
@@ -136,20 +155,12 @@ class Quiescence:
         a = np.abs(self._qacc.take(awake, out=self._abuf), out=self._abuf)
         if float(_max(a)) < self.acc_tol:
             return True
-        # Only a spindle may be above acc_tol: within its gap of its settled speed.
-        sp = abs(float(self._qacc[self._sp_dof]))
-        if not sp < self.spindle_acc_tol:
-            return False
-        pos = int(np.searchsorted(awake, self._sp_dof))   # the spindle's place among them
-        if pos >= awake.size or awake[pos] != self._sp_dof:
-            if not self._more_spindles:
-                return False      # the spindle sleeps: the unsteady dof is another one
-        else:
-            a[pos] = 0.0
-        for dof, _, tol in self._more_spindles:
+        # Only a spindle may be above acc_tol: each within its gap of its settled speed. A
+        # sleeping spindle is not among the awake dofs: the unsteady dof is then another one.
+        for dof, _, tol in self._spindles:
             if not abs(float(self._qacc[dof])) < tol:
                 return False
-            pos = int(np.searchsorted(awake, dof))
+            pos = int(np.searchsorted(awake, dof))   # the spindle's place among them
             if pos < awake.size and awake[pos] == dof:
                 a[pos] = 0.0
         return float(_max(a)) < self.acc_tol
@@ -160,12 +171,11 @@ class Quiescence:
         dof = int(self.m.jnt_dofadr[jnt])
         return dof, int(self.m.jnt_qposadr[jnt]), self._spindle_acc_tol(act, dof)
 
-    def _spindle_acc_tol(self, act: int, dof: int | None = None) -> float:
+    def _spindle_acc_tol(self, act: int, dof: int) -> float:
         """|w'| (rad/s^2) at which the spindle is SPINDLE_GAP_RAD_S from its settled speed:
         gap / tau, tau = M / c (module docstring). Without a velocity feedback (c <= 0) the
         spindle has no settled speed to be near: then it must be steady like any dof."""
         m, d = self.m, self.d
-        dof = self._sp_dof if dof is None else dof
         c = float(m.dof_damping[dof]) - float(m.actuator_biasprm[act, 2])
         e, col = np.zeros(m.nv), np.zeros(m.nv)
         e[dof] = 1.0
@@ -198,8 +208,7 @@ class Quiescence:
         for _ in range(k):
             t += dt            # the same additions mj_step makes
         d.time = t
-        d.qpos[self._sp_qadr] += float(d.qvel[self._sp_dof]) * dt * k
-        for dof, qadr, _ in self._more_spindles:
+        for dof, qadr, _ in self._spindles:
             d.qpos[qadr] += float(d.qvel[dof]) * dt * k
         self.skipped_s += k * dt
         self.skipped_steps += k
