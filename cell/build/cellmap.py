@@ -52,12 +52,20 @@ class MachineMap:
     bodies: frozenset[int]
 
 
+def _first_machine(name: str) -> property:
+    """A read-only `CellMap` attribute: field `name` of the first machine, `machines[0]`."""
+    def get(self: CellMap):
+        return getattr(self.machines[0], name)
+    return property(get, doc=f"`machines[0].{name}`: the first machining centre's")
+
+
 @dataclass
 class CellMap:
     """Ids by name for the compiled cell.
 
-    `machines` holds every machining centre in scenario order; the flat machine fields (`door_act`
-    ... `lamp_geom`) are the first machine's, `machine_bodies` the bodies of them all.
+    `machines` holds every machining centre in scenario order; the flat machine attributes
+    (`door_act` ... `lamp_geom`) are read-only properties giving the first machine's, and
+    `machine_bodies` holds the bodies of them all.
     """
     model: mujoco.MjModel
     robot_qpos: np.ndarray
@@ -71,18 +79,6 @@ class CellMap:
     eye_adr: int
     pick_site: int
     infeed_site: int
-    door_act: int
-    door_pos_adr: int
-    door_range: tuple[float, float]
-    clamp_act: int
-    clamp_pos_adr: int
-    clamp_range: tuple[float, float]
-    spindle_act: int
-    spindle_vel_adr: int
-    fixture_touch_adr: int
-    fixture_site: int
-    approach_site: int
-    lamp_geom: int
     slot_sites: np.ndarray
     part_bodies: np.ndarray
     part_geoms: np.ndarray
@@ -92,6 +88,16 @@ class CellMap:
     conveyor_bodies: frozenset[int]
     machines: tuple[MachineMap, ...] = ()
     home_q: np.ndarray = field(default_factory=lambda: np.zeros(6))
+
+
+# The first machine's ids under their flat names, read-only properties of `CellMap`:
+# `cmap.door_act` is `cmap.machines[0].door_act`.
+FIRST_MACHINE_FIELDS = ("door_act", "door_pos_adr", "door_range", "clamp_act", "clamp_pos_adr",
+                        "clamp_range", "spindle_act", "spindle_vel_adr", "fixture_touch_adr",
+                        "fixture_site", "approach_site", "lamp_geom")
+for _name in FIRST_MACHINE_FIELDS:
+    setattr(CellMap, _name, _first_machine(_name))
+del _name
 
 
 def _id(model: mujoco.MjModel, objtype: mujoco.mjtObj, name: str) -> int:
@@ -178,7 +184,6 @@ def map_cell(model: mujoco.MjModel, scenario: Scenario) -> CellMap:
     for tool, names in tool_names.items():
         tools[tool] = _tool_map(model, r, tool, names, palm, n_parts, gripper_bodies)
     machines = tuple(_machine_map(model, mc.name) for mc in scenario.all_machines)
-    first = machines[0]
     slots = scenario.pallet.rows * scenario.pallet.cols
     key = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_KEY, f"{r}/home")
     home = (model.key_qpos[key][model.jnt_qposadr[joints]].copy() if key >= 0 else np.zeros(6))
@@ -195,18 +200,6 @@ def map_cell(model: mujoco.MjModel, scenario: Scenario) -> CellMap:
         eye_adr=_sensor_adr(model, f"{cv}/part_present"),
         pick_site=_id(model, S, f"{cv}/pick"),
         infeed_site=_id(model, S, f"{cv}/infeed"),
-        door_act=first.door_act,
-        door_pos_adr=first.door_pos_adr,
-        door_range=first.door_range,
-        clamp_act=first.clamp_act,
-        clamp_pos_adr=first.clamp_pos_adr,
-        clamp_range=first.clamp_range,
-        spindle_act=first.spindle_act,
-        spindle_vel_adr=first.spindle_vel_adr,
-        fixture_touch_adr=first.fixture_touch_adr,
-        fixture_site=first.fixture_site,
-        approach_site=first.approach_site,
-        lamp_geom=first.lamp_geom,
         slot_sites=np.array([_id(model, S, f"{pal}/slot{k}") for k in range(slots)]),
         part_bodies=part_bodies,
         part_geoms=np.array([_id(model, G, f"part{i}") for i in range(n_parts)]),

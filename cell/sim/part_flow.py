@@ -89,8 +89,7 @@ class PartFlow:
         live = list(self._live())
         if not live:
             return
-        (fx, fy, fz), slots, more = (self._site_cache if self._sites_static
-                                     else self._site_positions())
+        fixtures, slots = self._site_cache if self._sites_static else self._site_positions()
         half_z = float(self.half[2])
         pos = self._part_positions()
         for part in live:
@@ -103,16 +102,14 @@ class PartFlow:
                 continue
             if where == "conveyor":
                 continue
-            if math.hypot(px - fx, py - fy) < 0.03 and abs(pz - fz - half_z) < 0.02:
-                self._in_machine(t, img, scan_s, part, 0)
+            for k, (mx, my, mz) in enumerate(fixtures):   # seated on machine k's fixture?
+                if math.hypot(px - mx, py - my) < 0.03 and abs(pz - mz - half_z) < 0.02:
+                    break
+            else:
+                k = -1
+            if k >= 0:
+                self._in_machine(t, img, scan_s, part, k)
                 continue
-            if more:
-                k = next((k for k, (mx, my, mz) in enumerate(more, 1)
-                          if math.hypot(px - mx, py - my) < 0.03 and abs(pz - mz - half_z) < 0.02),
-                         0)
-                if k:
-                    self._in_machine(t, img, scan_s, part, k)
-                    continue
             if where != "released" or not slots:   # only a released part lands on a slot
                 continue
             k, best = 0, math.inf

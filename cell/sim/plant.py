@@ -4,9 +4,8 @@ Once per PLC scan the plant samples sensors into digital and analogue inputs (`r
 applies the output image to actuators, the belt and the grasp welds (`apply_outputs`); between
 scans MuJoCo steps. The plant also keeps the cell's accounting of parts (released, where, machined,
 finished, scrapped), which a real cell's MES would keep: it reads positions, the controllers never.
-Every machining centre has the same I/O under its own name (`mc1.door_open`, `mc2.door_open`);
-the first machine's is read and written inline, the others' in a loop after it, so a cell with one
-machine pays nothing for the others.
+Every machining centre has the same I/O under its own name (`mc1.door_open`, `mc2.door_open`),
+read and written by one loop over the machines in scenario order.
 """
 
 from __future__ import annotations
@@ -115,26 +114,17 @@ class Plant(PartFlow):
                         if np.array_equal(qadr, np.arange(qadr[0], qadr[0] + len(qadr))) else None)
         self._ctrl_view = (d.ctrl[int(act[0]):int(act[-1]) + 1]
                            if np.array_equal(act, np.arange(act[0], act[0] + len(act))) else None)
-        self._clamp_dof = int(m.jnt_dofadr[m.actuator_trnid[c.clamp_act, 0]])
-        self._spindle_hi = float(m.actuator_ctrlrange[c.spindle_act, 1])
         # Switch thresholds as Python floats: comparing against numpy scalars gives numpy bools,
         # which the signal image converts one by one.
-        self._door_open_at = float(c.door_range[1]) - LIMIT_TOL_M
-        self._door_closed_at = float(c.door_range[0]) + LIMIT_TOL_M
-        self._clamp_open_at = float(c.clamp_range[0]) + LIMIT_TOL_M
         self._finger_open_at = {name: float(tool.ctrl_open) - FINGER_OPEN_TOL_M
                                 for name, tool in c.tools.items() if not tool.vacuum}
-        self._lamp_shown: int | None = None
-        r, cv, mc, pal = self.n.robot, self.n.conveyor, self.n.machine, self.n.pallet
+        r, cv, pal = self.n.robot, self.n.conveyor, self.n.pallet
         self._sig = {key: f"{dev}.{key.split('.', 1)[1]}" for key, dev in (
-            ("cv.part_present", cv), ("cv.run", cv), ("mc.door_open", mc), ("mc.door_closed", mc),
-            ("mc.clamp_open", mc), ("mc.clamp_closed", mc), ("mc.part_present", mc),
-            ("mc.spindle_running", mc), ("mc.door_cmd", mc), ("mc.clamp_cmd", mc),
-            ("mc.spindle_cmd", mc), ("mc.lamp", mc), ("pal.present", pal), ("pal.swap", pal))}
-        # Every machine's signals by key (`_mc_sig[k]["spindle_running"]`); the first's are also
-        # in `_sig` ("mc.spindle_running").
+            ("cv.part_present", cv), ("cv.run", cv), ("pal.present", pal), ("pal.swap", pal))}
+        # Every machine's signals by key (`_mc_sig[k]["spindle_running"]`).
         self._mc_sig = [{key: f"{mm.name}.{key}" for key in MACHINE_SIGNALS} for mm in c.machines]
-        self._more_in, self._more_out = self._extra_machines()
+        self._mc_in, self._mc_out = self._machine_io()
+        self._lamp_shown: list[int | None] = [None] * len(c.machines)   # per machine, as drawn
         self._fixtures = self._fixture_accounts()
         self._slot_sig = [f"{pal}.slot{k}" for k in range(len(c.slot_sites))]
         self._eye_blocked_at = EYE_BLOCKED_FRACTION * self._eye_clear
@@ -143,10 +133,8 @@ class Plant(PartFlow):
         self._tool_sig = [(name, tool, f"{r}.{name}.grasp_ok", f"{r}.{name}.open", f"{r}.{name}.close")
                           for name, tool in c.tools.items()]
         self._input_sig = tuple(
-            [self._sig[key] for key in ("cv.part_present", "mc.door_open", "mc.door_closed",
-                                        "mc.clamp_open", "mc.clamp_closed", "mc.part_present",
-                                        "mc.spindle_running")]
-            + [sig[key] for sig in self._mc_sig[1:] for key in MACHINE_INPUTS]
+            [self._sig["cv.part_present"]]
+            + [sig[key] for sig in self._mc_sig for key in MACHINE_INPUTS]
             + [self._sig["pal.present"]]
             + self._slot_sig + [sig for _, _, grasp, opened, _ in self._tool_sig
                                 for sig in (grasp, opened)])
@@ -160,12 +148,12 @@ class Plant(PartFlow):
         self._sites_static = all(m.body_weldid[m.site_bodyid[int(i)]] == 0 for i in sites)
         self._site_cache = self._site_positions()
 
-    def _extra_machines(self) -> tuple[tuple[tuple, ...], tuple[tuple, ...]]:
-        """Per machine after the first: what `read_inputs` and `apply_outputs` use, as Python
-        numbers and signal names (the first machine's are the plant's own attributes)."""
+    def _machine_io(self) -> tuple[tuple[tuple, ...], tuple[tuple, ...]]:
+        """Per machine, in machine order: what `read_inputs` and `apply_outputs` use, as Python
+        numbers (switch thresholds as floats) and signal names."""
         m, c = self.m, self.cmap
         ins, outs = [], []
-        for mm, sig in zip(c.machines[1:], self._mc_sig[1:]):
+        for mm, sig in zip(c.machines, self._mc_sig):
             ins.append((mm.door_pos_adr, mm.clamp_pos_adr, mm.fixture_touch_adr,
                         mm.spindle_vel_adr, float(mm.door_range[1]) - LIMIT_TOL_M,
                         float(mm.door_range[0]) + LIMIT_TOL_M,
@@ -174,18 +162,14 @@ class Plant(PartFlow):
             outs.append((mm.door_act, mm.door_range, mm.clamp_act, mm.clamp_range, mm.spindle_act,
                          float(m.actuator_ctrlrange[mm.spindle_act, 1]), mm.lamp_geom,
                          sig["door_cmd"], sig["clamp_cmd"], sig["spindle_cmd"], sig["lamp"]))
-        self._more_lamp_shown: list[int | None] = [None] * len(outs)
         return tuple(ins), tuple(outs)
 
-    def _site_positions(self) -> tuple[tuple[float, float, float], list[tuple[float, float]],
-                                       list[tuple[float, float, float]]]:
-        """(fixture x, y, z) of the first machine, the slots' (x, y) and (x, y, z) of the other
-        machines' fixtures, m."""
+    def _site_positions(self) -> tuple[list[tuple[float, float, float]], list[tuple[float, float]]]:
+        """The (x, y, z) of every machine's fixture, in machine order, and the slots' (x, y), m."""
         d, c = self.d, self.cmap
-        fx, fy, fz = d.site_xpos[c.fixture_site].tolist()
+        fixtures = [tuple(d.site_xpos[mm.fixture_site].tolist()) for mm in c.machines]
         slots = [(x, y) for x, y, _ in d.site_xpos[c.slot_sites].tolist()]
-        more = [tuple(d.site_xpos[mm.fixture_site].tolist()) for mm in c.machines[1:]]
-        return (fx, fy, fz), slots, more
+        return fixtures, slots
 
     def _park(self, i: int) -> None:
         adr, dof = self.cmap.part_qpos[i], self.cmap.part_dof[i]
@@ -241,21 +225,20 @@ class Plant(PartFlow):
 
     def read_inputs(self, img) -> None:
         """Sample every sensor into the input image."""
-        s, c = self.sensordata.tolist(), self.cmap
-        eye = s[c.eye_adr]
-        door = s[c.door_pos_adr]
-        clamp = s[c.clamp_pos_adr]
+        s, c, qvel, ctrl = self.sensordata.tolist(), self.cmap, self.qvel, self.ctrl
+        eye, present = s[c.eye_adr], self._present_n
         # In the order of `_input_sig` (the order of the image's change records).
-        values = [0.0 <= eye < self._eye_blocked_at if self._eye_clear > 0 else eye >= 0.0,
-                  door >= self._door_open_at, door <= self._door_closed_at,
-                  clamp <= self._clamp_open_at, bool(self._clamp_closed(clamp)),
-                  s[c.fixture_touch_adr] > self._present_n,
-                  abs(s[c.spindle_vel_adr]) > SPINDLE_RUNNING_RAD_S,
-                  self._swap_until is None]
-        if self._more_in:   # the other machines' inputs go before `pal.present`
-            values[7:7] = self._more_inputs(s)
+        values = [0.0 <= eye < self._eye_blocked_at if self._eye_clear > 0 else eye >= 0.0]
+        for door_adr, clamp_adr, touch_adr, vel_adr, open_at, closed_at, clamp_open_at, dof, act \
+                in self._mc_in:
+            door, clamp = s[door_adr], s[clamp_adr]
+            # The clamp switch: the jaw has travelled to the part (or its closed end), stopped.
+            clamped = (float(ctrl[act]) > clamp_open_at and clamp > clamp_open_at
+                       and abs(float(qvel[dof])) < 1e-3)
+            values += (door >= open_at, door <= closed_at, clamp <= clamp_open_at, clamped,
+                       s[touch_adr] > present, abs(s[vel_adr]) > SPINDLE_RUNNING_RAD_S)
+        values.append(self._swap_until is None)
         values += self._slot_eyes.read()
-        ctrl = self.ctrl
         for name, tool, _, _, _ in self._tool_sig:
             values.append(self._held[name] is not None)
             if tool.vacuum:
@@ -264,52 +247,13 @@ class Plant(PartFlow):
                 values.append(s[tool.position_adr] >= self._finger_open_at[name])
         img.assign(self._input_sig, values)
 
-    def _clamp_closed(self, clamp: float) -> bool:
-        """The clamp switch: the jaw has travelled to the part (or its closed end) and stopped."""
-        c = self.cmap
-        jaw_vel = abs(float(self.qvel[self._clamp_dof]))
-        commanded = float(self.ctrl[c.clamp_act]) > self._clamp_open_at
-        return commanded and clamp > self._clamp_open_at and jaw_vel < 1e-3
-
-    def _more_inputs(self, s: list[float]) -> list[bool]:
-        """The inputs of the machines after the first, in `_input_sig` order (as `read_inputs`
-        samples the first's; `_clamp_closed` is its clamp switch)."""
-        out: list[bool] = []
-        qvel, ctrl, present = self.qvel, self.ctrl, self._present_n
-        for door_adr, clamp_adr, touch_adr, vel_adr, open_at, closed_at, clamp_open_at, dof, act \
-                in self._more_in:
-            door, clamp = s[door_adr], s[clamp_adr]
-            clamped = (float(ctrl[act]) > clamp_open_at and clamp > clamp_open_at
-                       and abs(float(qvel[dof])) < 1e-3)
-            out += (door >= open_at, door <= closed_at, clamp <= clamp_open_at, clamped,
-                    s[touch_adr] > present, abs(s[vel_adr]) > SPINDLE_RUNNING_RAD_S)
-        return out
-
     def apply_outputs(self, t: float, img, scan_s: float) -> None:
         """Apply the output image to the actuators, belt, lamp, grasp welds and pallet."""
-        c, ctrl, k = self.cmap, self.ctrl, self._sig
+        ctrl, k, shown = self.ctrl, self._sig, self._lamp_shown
         pal = self.n.pallet
         self._set_belt(bool(img[k["cv.run"]]))
-        ctrl[c.door_act] = c.door_range[1] if img[k["mc.door_cmd"]] else c.door_range[0]
-        ctrl[c.clamp_act] = c.clamp_range[1] if img[k["mc.clamp_cmd"]] else c.clamp_range[0]
-        ctrl[c.spindle_act] = self._spindle_hi if img[k["mc.spindle_cmd"]] else 0.0
-        lamp = int(img[k["mc.lamp"]])
-        if lamp != self._lamp_shown:   # the colour is model data: write it when it changes
-            self.m.geom_rgba[c.lamp_geom] = LAMP_RGBA.get(lamp, LAMP_RGBA[0])
-            self._lamp_shown = lamp
-        if self._more_out:
-            self._more_outputs(img)
-        for name, _, _, _, close_sig in self._tool_sig:
-            self._drive_tool(t, name, bool(img[close_sig]), scan_s)
-        if img[k["pal.swap"]] and self._swap_until is None and self._pallet_full():
-            self._swap_until = t + self.sc.pallet.swap_time_s
-            self.log(t, "INFO", "pallet_swap", f"{pal} full: swapping ({self.sc.pallet.swap_time_s:g} s)")
-
-    def _more_outputs(self, img) -> None:
-        """The outputs of the machines after the first, as `apply_outputs` applies the first's."""
-        ctrl, shown = self.ctrl, self._more_lamp_shown
         for i, (door, door_range, clamp, clamp_range, spindle, spindle_hi, lamp_geom, door_sig,
-                clamp_sig, spindle_sig, lamp_sig) in enumerate(self._more_out):
+                clamp_sig, spindle_sig, lamp_sig) in enumerate(self._mc_out):
             ctrl[door] = door_range[1] if img[door_sig] else door_range[0]
             ctrl[clamp] = clamp_range[1] if img[clamp_sig] else clamp_range[0]
             ctrl[spindle] = spindle_hi if img[spindle_sig] else 0.0
@@ -317,6 +261,11 @@ class Plant(PartFlow):
             if lamp != shown[i]:   # the colour is model data: write it when it changes
                 self.m.geom_rgba[lamp_geom] = LAMP_RGBA.get(lamp, LAMP_RGBA[0])
                 shown[i] = lamp
+        for name, _, _, _, close_sig in self._tool_sig:
+            self._drive_tool(t, name, bool(img[close_sig]), scan_s)
+        if img[k["pal.swap"]] and self._swap_until is None and self._pallet_full():
+            self._swap_until = t + self.sc.pallet.swap_time_s
+            self.log(t, "INFO", "pallet_swap", f"{pal} full: swapping ({self.sc.pallet.swap_time_s:g} s)")
 
     def _pallet_full(self) -> bool:
         return len(self._on_pallet()) >= len(self.cmap.slot_sites)
