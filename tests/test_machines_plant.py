@@ -106,16 +106,15 @@ def test_cell_map_has_each_machine_by_its_mujoco_names(two) -> None:
     assert not a.bodies & b.bodies
     acts = {a.door_act, b.door_act, a.clamp_act, b.clamp_act, a.spindle_act, b.spindle_act}
     assert len(acts) == 6
-    assert (cmap.door_act, cmap.fixture_site, cmap.lamp_geom) == (a.door_act, a.fixture_site,
-                                                                  a.lamp_geom)
     assert cmap.machine_bodies == a.bodies | b.bodies
 
 
-def test_one_machine_map_is_its_flat_fields() -> None:
+def test_one_machine_map() -> None:
     cmap = compile_cell(load("robot_centred"))
     (mc,) = cmap.machines
-    assert (mc.name, mc.door_act, mc.spindle_act, mc.fixture_site, mc.lamp_geom) == (
-        "mc1", cmap.door_act, cmap.spindle_act, cmap.fixture_site, cmap.lamp_geom)
+    m = cmap.model
+    assert mc.name == "mc1" and m.actuator(mc.door_act).name == "mc1/door"
+    assert m.site(mc.fixture_site).name == "mc1/fixture" and m.geom(mc.lamp_geom).name == "mc1/lamp"
     assert mc.bodies == cmap.machine_bodies
 
 

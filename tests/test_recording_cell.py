@@ -233,7 +233,7 @@ def test_lamp_colour_follows_the_lamp_signal(run: dict) -> None:
     """The lamp geom shows the plant's colour for `mc1.lamp` from the next frame on."""
     cell, rec = run["cell"], run["rec"]
     from cell.recording.paths import geom_entity
-    lamp = int(cell.cmap.lamp_geom)
+    lamp = int(cell.cmap.machines[0].lamp_geom)
     component = {"box": "Boxes3D:colors", "cylinder": "Cylinders3D:colors",
                  "sphere": "Ellipsoids3D:colors"}[GEOM_KIND[int(cell.cmap.model.geom_type[lamp])]]
     entity = geom_entity(cell.cmap.model, lamp)

@@ -90,7 +90,7 @@ def test_spindle_gap_bound_holds_in_the_simulation() -> None:
     q, m = cell.sim.quiet, cell.plant.m
     d = mujoco.MjData(m)
     mujoco.mj_copyData(d, m, cell.plant.d)
-    act = cell.plant.cmap.spindle_act
+    act = cell.plant.cmap.machines[0].spindle_act
     d.ctrl[act] = m.actuator_ctrlrange[act, 1]
     w_at = None
     for _ in range(int(5.0 / m.opt.timestep)):

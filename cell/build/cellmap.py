@@ -52,20 +52,12 @@ class MachineMap:
     bodies: frozenset[int]
 
 
-def _first_machine(name: str) -> property:
-    """A read-only `CellMap` attribute: field `name` of the first machine, `machines[0]`."""
-    def get(self: CellMap):
-        return getattr(self.machines[0], name)
-    return property(get, doc=f"`machines[0].{name}`: the first machining centre's")
-
-
 @dataclass
 class CellMap:
     """Ids by name for the compiled cell.
 
-    `machines` holds every machining centre in scenario order; the flat machine attributes
-    (`door_act` ... `lamp_geom`) are read-only properties giving the first machine's, and
-    `machine_bodies` holds the bodies of them all.
+    `machines` holds every machining centre in scenario order (`MachineMap`), `machine_bodies`
+    the bodies of them all.
     """
     model: mujoco.MjModel
     robot_qpos: np.ndarray
@@ -88,16 +80,6 @@ class CellMap:
     conveyor_bodies: frozenset[int]
     machines: tuple[MachineMap, ...] = ()
     home_q: np.ndarray = field(default_factory=lambda: np.zeros(6))
-
-
-# The first machine's ids under their flat names, read-only properties of `CellMap`:
-# `cmap.door_act` is `cmap.machines[0].door_act`.
-FIRST_MACHINE_FIELDS = ("door_act", "door_pos_adr", "door_range", "clamp_act", "clamp_pos_adr",
-                        "clamp_range", "spindle_act", "spindle_vel_adr", "fixture_touch_adr",
-                        "fixture_site", "approach_site", "lamp_geom")
-for _name in FIRST_MACHINE_FIELDS:
-    setattr(CellMap, _name, _first_machine(_name))
-del _name
 
 
 def _id(model: mujoco.MjModel, objtype: mujoco.mjtObj, name: str) -> int:

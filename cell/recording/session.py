@@ -132,7 +132,7 @@ class CellRecorder:
         self._vel = np.zeros(6)
         self._model = model
         # Geoms whose colour the plant changes at run time: the parts and every machine's lamp.
-        lamps = [int(mc.lamp_geom) for mc in cmap.machines] or [int(cmap.lamp_geom)]
+        lamps = [int(mc.lamp_geom) for mc in cmap.machines]
         self._watched = np.array(sorted({int(g) for g in cmap.part_geoms} | set(lamps)),
                                  dtype=np.intp)
         rec.log_static_geometry(changing_colour=lamps)
