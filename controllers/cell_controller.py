@@ -111,6 +111,8 @@ class CellController:
         self._machine_sig = tuple(_machine_signals(r, m) for m in c.all_machines)
         self.target = 0
         self._m = self._machine_sig[0]
+        # The machine-side texts of conditions and actions: with several, of the target.
+        self._doc_sig = _machine_signals(r, c.machine if len(c.all_machines) == 1 else "<machine>")
         self.target_signal = f"{c.name}.target_machine"
         self.state_signal = f"{c.name}.state"
         self.waiting_signal = f"{c.name}.waiting_for"
@@ -194,9 +196,7 @@ class CellController:
     def _conditions(self) -> dict[str, Condition]:
         c = self.config
         jobs = self.jobs
-        # Machine-side texts name the machine; with several, the target (`<machine>`).
-        mn = c.machine if len(c.all_machines) == 1 else "<machine>"
-        s = {**self._sig, **_machine_signals(c.robot, mn)}
+        s = {**self._sig, **self._doc_sig}
 
         def sig(name: str) -> Callable[[SignalImage], bool]:
             return lambda img: img[name] is True
@@ -247,10 +247,8 @@ class CellController:
 
     # --- actions -----------------------------------------------------------------------------
     def _actions(self) -> dict[str, Action]:
-        c = self.config
+        c, s = self.config, self._doc_sig
         n = len(c.all_machines)
-        mn = c.machine if n == 1 else "<machine>"
-        s = _machine_signals(c.robot, mn)
 
         def job(name: str) -> Callable[[SignalImage], None]:
             return lambda img: self.jobs.start(img, name)

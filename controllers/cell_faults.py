@@ -13,10 +13,9 @@ Runs inside `CellController.scan`, before and after its sequence step, on the si
   next pick (condition `pick_plausible`), so the robot never grasps at a phantom part;
 - a grasp lost while carrying (grasp sensed after closing, then lost outside the fixture) sends
   the event `part_dropped` (see `controllers.sequences` for the recovery);
-- the machine's fault (`mc1.alarm`) and the robot's (`r1.fault`) are mirrored as alarms.
-With several machines the alarms `machine_fault`, `machine_timeout` and the clamp and fixture
-checks cover every machine (the detail names the machine); `fixture_part_after_unload` watches
-the machine unloaded last.
+- the machine's fault (`mc1.alarm`) and the robot's (`r1.fault`) are mirrored as alarms. With
+  several machines the machine alarms and clamp checks cover each (the detail names it), and
+  `fixture_part_after_unload` watches the machine unloaded last.
 A fault is reset by a rising edge of `safety.reset` when that signal exists, else automatically
 `auto_recover_s` after the fault state was entered.
 """
@@ -28,7 +27,7 @@ from cell.signals import SignalImage
 from controllers.alarms import Alarms
 from controllers.fault_config import FaultConfig
 from controllers.job_handshake import JobHandshake
-from controllers.sequences import DROP_EVENT, FAULT_STATE_NAMES
+from controllers.sequences import DROP_EVENT, FAULT_STATE_NAMES, machine_job
 from controllers.statemachine import Action, Condition, StateMachine
 
 # Recovery back-outs: the robot leaves the station a job ended at by that job's retract.
@@ -62,27 +61,24 @@ EXPLAINS: dict[str, tuple[str, ...]] = {
 class FaultSupervisor:
     """Alarms, timeouts, plausibility and drop detection for one `CellController`."""
 
-    def __init__(self, robot: str, machines: str | tuple[str, ...], conveyor: str,
+    def __init__(self, robot: str, machines: tuple[str, ...], conveyor: str,
                  grippers: tuple[str, ...], variant: str, cfg: FaultConfig, jobs: JobHandshake,
                  interlocks: tuple[str, ...]) -> None:
         self.cfg = cfg
         self.jobs = jobs
         self.grippers = grippers
         self.sm: StateMachine | None = None
-        self.machines = (machines,) if isinstance(machines, str) else tuple(machines)
-        machine = self.machines[0]
+        self.machines = tuple(machines)
         self.sig = {"stop": f"{robot}.stop", "robot_fault": f"{robot}.fault",
-                    "robot_reason": f"{robot}.fault_reason", "mc_alarm": f"{machine}.alarm",
-                    "mc_wait": f"{machine}.wait_alarm",
-                    "eye": f"{conveyor}.part_present", "run": f"{conveyor}.run",
-                    "mc_part": f"{machine}.part_present", "clamp_open": f"{machine}.clamp_open",
-                    "clamp_closed": f"{machine}.clamp_closed"}
-        # The machine signals of each machine (the first is `sig`'s); `_unload_at`: the machine
-        # unloaded last (its fixture must then be empty).
-        self.machine_sig = tuple({k: f"{m}.{self.sig[k].split('.', 1)[1]}" for k in (
-            "mc_alarm", "mc_wait", "mc_part", "clamp_open", "clamp_closed")}
-            for m in self.machines)
+                    "robot_reason": f"{robot}.fault_reason",
+                    "eye": f"{conveyor}.part_present", "run": f"{conveyor}.run"}
+        # Each machine's signals; `_unload_at`: the machine unloaded last (its fixture is empty).
+        self.machine_sig = tuple({"mc_alarm": f"{m}.alarm", "mc_wait": f"{m}.wait_alarm",
+                                  "mc_part": f"{m}.part_present", "clamp_open": f"{m}.clamp_open",
+                                  "clamp_closed": f"{m}.clamp_closed"} for m in self.machines)
         self._unload_at = 0
+        self._unload_retract = tuple(machine_job("unload_retract", m, len(machines))
+                                     for m in machines)
         self.close_sig = {g: f"{robot}.{g}.close" for g in grippers}
         self.grasp_sig = {g: f"{robot}.{g}.grasp_ok" for g in grippers}
         self.open_sig = {g: f"{robot}.{g}.open" for g in grippers}
@@ -128,8 +124,8 @@ class FaultSupervisor:
 
     def signals(self) -> tuple[str, ...]:
         """Every signal read or written (safety.reset / safety.state only if present)."""
-        extra = tuple(n for sig in self.machine_sig[1:] for n in sig.values())
-        return (*self.sig.values(), *extra, *self.alarms.signals())
+        machines = tuple(n for sig in self.machine_sig for n in sig.values())
+        return (*self.sig.values(), *machines, *self.alarms.signals())
 
     def conditions(self) -> list[Condition]:
         """Conditions the fault transitions of the sequence tables use."""
@@ -201,8 +197,7 @@ class FaultSupervisor:
         self._belt_ran = False
 
     def on_unload(self, machine: int = 0) -> None:
-        """The robot holds the finished part and takes it out of the fixture (of the machine
-        with index `machine`)."""
+        """The robot holds the finished part and takes it out of machine `machine`'s fixture."""
         self._unloaded = True
         self._unload_at = machine
 
@@ -256,19 +251,7 @@ class FaultSupervisor:
         self._t_last = t
         if self.stop_active:
             image[s["stop"]] = True  # over the safety controller's False of this scan
-        # Each alarm follows its input; the detail text is built only when one is raised.
-        if len(self.machines) > 1:
-            self._machine_alarms(image, t)
-        else:
-            if image[s["mc_alarm"]] is True:
-                a.raise_(image, t, "machine_fault", "machine fault input on")
-            else:
-                a.clear(image, t, "machine_fault")
-            mc_wait = str(image[s["mc_wait"]])
-            if mc_wait != "":
-                a.raise_(image, t, "machine_timeout", f"{s['mc_wait']}: {mc_wait}")
-            else:
-                a.clear(image, t, "machine_timeout")
+        self._machine_alarms(image, t)
         if image[s["robot_fault"]] is True:
             a.raise_(image, t, "robot_fault", str(image[s["robot_reason"]]))
         else:
@@ -276,15 +259,7 @@ class FaultSupervisor:
         eye = image[s["eye"]] is True
         self._check(image, t, "pick_eye_stuck", eye and self._stuck_eye()
                     and self._job_over("pick_retract", image))
-        if len(self.machines) > 1:
-            self._machine_checks(image, t)
-        else:
-            mc_part = image[s["mc_part"]] is True
-            cl_open, cl_closed = image[s["clamp_open"]] is True, image[s["clamp_closed"]] is True
-            self._check(image, t, "clamp_switches_both_on", cl_open and cl_closed)
-            self._check(image, t, "clamp_closed_without_part", cl_closed and not mc_part)
-            self._check(image, t, "fixture_part_after_unload", mc_part and self._unloaded
-                        and self._job_over("unload_retract", image))
+        self._machine_checks(image, t)
         self._timeouts(image, t, sm, dt)
         in_fault = sm.state in FAULT_STATE_NAMES
         _track(self.episodes, in_fault, t, sm.state)
@@ -295,14 +270,15 @@ class FaultSupervisor:
         if not in_fault:
             self._reset_seen = False
 
-    # --- several machines --------------------------------------------------------------------
+    # --- the machines ------------------------------------------------------------------------
     def _machine_alarms(self, image: SignalImage, t: float) -> None:
-        """`machine_fault` / `machine_timeout` while any machine's input is on; the detail names
-        the first such machine."""
+        """`machine_fault` / `machine_timeout` follow any machine's inputs (detail: which)."""
         a = self.alarms
-        faulted = [m for m, sig in zip(self.machines, self.machine_sig) if image[sig["mc_alarm"]] is True]
+        faulted = [m for m, sig in zip(self.machines, self.machine_sig)
+                   if image[sig["mc_alarm"]] is True]
         if faulted:
-            a.raise_(image, t, "machine_fault", f"{', '.join(faulted)}: machine fault input on")
+            named = f"{', '.join(faulted)}: " if len(self.machines) > 1 else ""
+            a.raise_(image, t, "machine_fault", f"{named}machine fault input on")
         else:
             a.clear(image, t, "machine_fault")
         waits = [(sig["mc_wait"], w) for sig in self.machine_sig
@@ -322,10 +298,10 @@ class FaultSupervisor:
             without = without or (cl_closed and not part)
         self._check(image, t, "clamp_switches_both_on", both)
         self._check(image, t, "clamp_closed_without_part", without)
-        m = self.machines[self._unload_at]
-        part = image[self.machine_sig[self._unload_at]["mc_part"]] is True
-        self._check(image, t, "fixture_part_after_unload", part and self._unloaded
-                    and self._job_over(f"unload_retract.{m}", image))
+        k = self._unload_at
+        self._check(image, t, "fixture_part_after_unload",
+                    image[self.machine_sig[k]["mc_part"]] is True and self._unloaded
+                    and self._job_over(self._unload_retract[k], image))
 
     # --- helpers -----------------------------------------------------------------------------
     def _timeouts(self, image: SignalImage, t: float, sm: StateMachine, dt: float) -> None:
