@@ -3,8 +3,8 @@
 A mixin of `cell.sim.plant.Plant` (it uses the plant's MjData, cell map, ledger and log): the
 accounting a real cell's MES keeps, from part positions the plant reads, never the controllers.
 A part on a machine's fixture is `where == "fixture"` in a cell with one machining centre and
-`"fixture:<machine>"` in a cell with several (`on_fixture` reads both); it is machined while that
-machine's spindle runs with its clamp closed, for that machine's `machining_time_s`.
+`"fixture:<machine>"` in a cell with several; it is machined while that machine's spindle runs
+with its clamp closed, for that machine's `machining_time_s`.
 """
 
 from __future__ import annotations
@@ -20,12 +20,6 @@ from cell.sim.parts import FINISHED, IN_PROCESS, SCRAPPED, Part
 
 FLOOR_Z_M = 0.30               # a part below this height has fallen to the floor
 INFEED_CLEAR_M = 0.09          # the infeed waits until the last part has moved this far on
-
-
-def on_fixture(where: str) -> bool:
-    """Whether a part's `where` is a machine's fixture (one machine: "fixture", several:
-    "fixture:<machine>")."""
-    return where.startswith("fixture")
 
 
 class PartFlow:
