@@ -116,10 +116,12 @@ def test_spindle_tolerance_adds_coasting_with_the_same_events(runs: dict[str, di
     assert ev == [(e["t"], e["kind"], e["detail"]) for e in runs["skip"]["events"]]
 
 
-@pytest.mark.parametrize("name, sim_s", [("fault_machine", 60.0), ("safety_intrusion", 40.0)])
+@pytest.mark.parametrize("name, sim_s", [("fault_machine", 60.0), ("safety_intrusion", 40.0),
+                                         ("robot_centred_double", 120.0)])
 def test_skipping_keeps_events_in_fault_and_safety_cells(name: str, sim_s: float) -> None:
-    """A machine fault (the spindle stops and restarts) and an intrusion (stop, reset): the same
-    events within one scan with and without coasting."""
+    """A machine fault (the spindle stops and restarts), an intrusion (stop, reset) and the double
+    gripper (coasting with a part held): the same events within one scan with and without
+    coasting."""
     out = {}
     for skip in (True, False):
         sc = scenario_with(load(name), 0, sim_s, 1)
@@ -134,3 +136,27 @@ def test_skipping_keeps_events_in_fault_and_safety_cells(name: str, sim_s: float
     assert [(e["kind"], e["detail"]) for e in ev_s] == [(e["kind"], e["detail"]) for e in ev_r]
     dt = np.array([e["t"] for e in ev_s]) - np.array([e["t"] for e in ev_r])
     assert np.all(np.abs(dt) <= sc.run.scan_s + 1e-9)
+
+
+def test_the_double_gripper_coasts_while_it_holds_a_part_at_the_machine() -> None:
+    """A raw part held in gripper A turns slowly in the grip for seconds after the arm stops; below
+    HELD_SPIN_TOL_RAD_S it counts as still, so the wait at the machine coasts (it never did)."""
+    from cell.sim.quiescence import HELD_SPIN_TOL_RAD_S
+    cell = build_cell(scenario_with(load("robot_centred_double"), 0, 120.0, 1))
+    q, plant = cell.sim.quiet, cell.plant
+    held_coasted, last = [0.0], [0.0]
+    spins = []
+
+    def watch(t: float) -> None:
+        part = plant._held["gA"]
+        if q.skipped_s > last[0] and part is not None:
+            held_coasted[0] += q.skipped_s - last[0]
+            dof = int(cell.cmap.part_dof[part.body])
+            spins.append(float(np.abs(plant.d.qvel[dof + 3:dof + 6]).max()))
+        last[0] = q.skipped_s
+
+    cell.sim.on_scan = watch
+    cell.sim.advance(120.0)
+    assert held_coasted[0] > 1.0
+    assert max(spins) < HELD_SPIN_TOL_RAD_S          # only below the tolerance
+    assert max(spins) > q.vel_tol                     # ... and above the plain one: the new rule

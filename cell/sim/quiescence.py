@@ -9,7 +9,8 @@ when, over the scan just run,
 - no dropped part is falling;
 - every degree of freedom is still: |qvel| below `vel_tol` (rad/s or m/s) and |qacc| below
   `acc_tol`, except the spindles (one per machining centre), each of which turns at a steady
-  speed: within `SPINDLE_GAP_RAD_S` of the speed its servo settles at (below).
+  speed: within `SPINDLE_GAP_RAD_S` of the speed its servo settles at (below), and the turning of
+  a part held in a gripper, within `HELD_SPIN_TOL_RAD_S` (below).
 Then MuJoCo is not stepped for that period: the clock advances by the same additions of the
 timestep that `mj_step` makes, each spindle's angle by qvel * dt (its angle is observed by
 nothing; the speed switch reads its velocity), every other state stays as it is (sleeping parts
@@ -31,6 +32,17 @@ spindles: 8000 rpm, tau 0.12 s), far inside a physics step: an edge that falls t
 scan boundary may land one scan away (seen once, in scenarios/fault_machine.toml: a spin-up after
 a fault 5 us earlier). Waiting for |w'| < `acc_tol` instead would keep the physics running
 through the last 0.7 s of every spin-up.
+
+A held part. A part welded to the gripper and pressed between its pads keeps turning slowly in
+the grip after the arm has stopped: measured in the double gripper's wait at the machine, 8e-3
+rad/s falling to 2e-5 with a time constant of about 0.8 s, under 0.4 degrees in all (the contacts'
+soft friction creeping against the weld). Its linear velocity settles within a few scans. Nothing
+observes the part's attitude in the grip (the grasp signal is the weld; fixture and pallet
+sensors see the part once it is set down, by position within millimetres), and the turning
+still to come when coasting starts at |w| < `HELD_SPIN_TOL_RAD_S` is about |w| tau < 1 mrad,
+which the physics makes up once it resumes. So a held part's angular dofs count as still below
+`HELD_SPIN_TOL_RAD_S` and `HELD_SPIN_ACC_TOL` (tau = 0.8 s: |w'| = |w| / tau); the double
+gripper then coasts where it waits at the machine instead of never.
 """
 
 from __future__ import annotations
@@ -48,6 +60,9 @@ STILL_ACC_TOL = 1e-3
 # The spindle counts as steady this close to the speed its servo settles at, rad/s (module
 # docstring): 6e-6 of 8000 rpm.
 SPINDLE_GAP_RAD_S = 0.05
+# A held part's turning in the grip counts as still below these (module docstring).
+HELD_SPIN_TOL_RAD_S = 1e-3
+HELD_SPIN_ACC_TOL = 1e-2
 
 _max = np.maximum.reduce   # what ndarray.max calls, without its Python wrapper
 
@@ -64,6 +79,8 @@ class Quiescence:
         self.dt = float(m.opt.timestep)
         # Every machine's spindle: (dof, qpos address, acceleration tolerance), in machine order.
         self._spindles = [self._spindle(mm.spindle_act) for mm in c.machines]
+        self._held = plant._held            # gripper -> Part held (or None), the plant's own dict
+        self._part_dof = [int(x) for x in c.part_dof]
         self._dof_tree = np.asarray(m.dof_treeid)
         self._belt = int(c.belt_geom)
         self._robot_act = np.asarray(c.robot_act)
@@ -146,6 +163,15 @@ class Quiescence:
         v = np.abs(self._qvel, out=self._vbuf)
         for dof, _, _ in self._spindles:
             v[dof] = 0.0
+        # dofs that may be above acc_tol, each up to its own tolerance: the spindles, and the
+        # angular dofs of a held part that turns slower than HELD_SPIN_TOL_RAD_S.
+        loose = self._spindles
+        for part in self._held.values():
+            if part is not None:
+                w0 = self._part_dof[part.body] + 3
+                if float(_max(v[w0:w0 + 3])) < HELD_SPIN_TOL_RAD_S:
+                    v[w0:w0 + 3] = 0.0
+                    loose = loose + [(w0 + i, 0, HELD_SPIN_ACC_TOL) for i in range(3)]
         if float(_max(v)) >= self.vel_tol:
             return False
         # Sleeping trees keep a stale qacc (e.g. gravity) and are still by definition.
@@ -155,9 +181,10 @@ class Quiescence:
         a = np.abs(self._qacc.take(awake, out=self._abuf), out=self._abuf)
         if float(_max(a)) < self.acc_tol:
             return True
-        # Only a spindle may be above acc_tol: each within its gap of its settled speed. A
-        # sleeping spindle is not among the awake dofs: the unsteady dof is then another one.
-        for dof, _, tol in self._spindles:
+        # Only those may be above acc_tol, each within its own tolerance (a spindle within its
+        # gap of its settled speed). A sleeping one is not among the awake dofs: the unsteady dof
+        # is then another one.
+        for dof, _, tol in loose:
             if not abs(float(self._qacc[dof])) < tol:
                 return False
             pos = int(np.searchsorted(awake, dof))   # the spindle's place among them
