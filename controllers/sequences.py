@@ -28,10 +28,7 @@ from controllers.table import State, Table, Transition
 
 VARIANTS: tuple[str, ...] = ("single", "double")
 
-_COMMON_JOBS: tuple[str, ...] = (
-    "home", "pick", "pick_retract", "wait_machine", "load", "load_retract", "unload",
-    "unload_retract",
-)
+_HOME_AND_PICK_JOBS: tuple[str, ...] = ("home", "pick", "pick_retract")
 
 
 # Robot jobs that go to one machine: with several machines each has its own, `<job>.<machine>`.
@@ -50,10 +47,8 @@ def required_jobs(variant: str, n_slots: int, machines: tuple[str, ...] = ("mc1"
         raise ValueError(f"variant {variant!r} is not one of {VARIANTS}")
     slots = tuple(f"place.{k}" for k in range(n_slots))
     retracts = tuple(f"place_retract.{k}" for k in range(n_slots))
-    if len(machines) == 1:
-        return _COMMON_JOBS + slots + retracts
     per_machine = tuple(machine_job(j, m, len(machines)) for m in machines for j in MACHINE_JOBS)
-    return ("home", "pick", "pick_retract") + per_machine + slots + retracts
+    return _HOME_AND_PICK_JOBS + per_machine + slots + retracts
 
 
 def _states(names_docs: tuple[tuple[str, str], ...]) -> tuple[State, ...]:
