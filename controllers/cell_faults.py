@@ -73,9 +73,9 @@ class FaultSupervisor:
                     "robot_reason": f"{robot}.fault_reason",
                     "eye": f"{conveyor}.part_present", "run": f"{conveyor}.run"}
         # Each machine's signals; `_unload_at`: the machine unloaded last (its fixture is empty).
-        self.machine_sig = tuple({"mc_alarm": f"{m}.alarm", "mc_wait": f"{m}.wait_alarm",
-                                  "mc_part": f"{m}.part_present", "clamp_open": f"{m}.clamp_open",
-                                  "clamp_closed": f"{m}.clamp_closed"} for m in self.machines)
+        # (alarm, wait alarm, part present, clamp open, clamp closed) of each machine
+        self.machine_sig = tuple((f"{m}.alarm", f"{m}.wait_alarm", f"{m}.part_present",
+                                  f"{m}.clamp_open", f"{m}.clamp_closed") for m in self.machines)
         self._unload_at = 0
         self._unload_retract = tuple(machine_job("unload_retract", m, len(machines))
                                      for m in machines)
@@ -124,7 +124,7 @@ class FaultSupervisor:
 
     def signals(self) -> tuple[str, ...]:
         """Every signal read or written (safety.reset / safety.state only if present)."""
-        machines = tuple(n for sig in self.machine_sig for n in sig.values())
+        machines = tuple(n for sig in self.machine_sig for n in sig)
         return (*self.sig.values(), *machines, *self.alarms.signals())
 
     def conditions(self) -> list[Condition]:
@@ -274,33 +274,35 @@ class FaultSupervisor:
     def _machine_alarms(self, image: SignalImage, t: float) -> None:
         """`machine_fault` / `machine_timeout` follow any machine's inputs (detail: which)."""
         a = self.alarms
-        faulted = [m for m, sig in zip(self.machines, self.machine_sig)
-                   if image[sig["mc_alarm"]] is True]
-        if faulted:
-            named = f"{', '.join(faulted)}: " if len(self.machines) > 1 else ""
-            a.raise_(image, t, "machine_fault", f"{named}machine fault input on")
+        faulted = waiting = False
+        for alarm, wait, _, _, _ in self.machine_sig:
+            faulted = faulted or image[alarm] is True
+            waiting = waiting or image[wait] != ""
+        if faulted:   # the detail text is built only while the alarm is on
+            named = ", ".join(m for m, sig in zip(self.machines, self.machine_sig)
+                              if image[sig[0]] is True)
+            a.raise_(image, t, "machine_fault", f"{named}: machine fault input on"
+                     if len(self.machines) > 1 else "machine fault input on")
         else:
             a.clear(image, t, "machine_fault")
-        waits = [(sig["mc_wait"], w) for sig in self.machine_sig
-                 if (w := str(image[sig["mc_wait"]])) != ""]
-        if waits:
-            a.raise_(image, t, "machine_timeout", "; ".join(f"{n}: {w}" for n, w in waits))
+        if waiting:
+            a.raise_(image, t, "machine_timeout", "; ".join(
+                f"{sig[1]}: {image[sig[1]]}" for sig in self.machine_sig if image[sig[1]] != ""))
         else:
             a.clear(image, t, "machine_timeout")
 
     def _machine_checks(self, image: SignalImage, t: float) -> None:
         """The clamp checks over every machine; the fixture check at the machine unloaded last."""
         both = without = False
-        for sig in self.machine_sig:
-            part, cl_open = image[sig["mc_part"]] is True, image[sig["clamp_open"]] is True
-            cl_closed = image[sig["clamp_closed"]] is True
-            both = both or (cl_open and cl_closed)
-            without = without or (cl_closed and not part)
+        for _, _, part, cl_open, cl_closed in self.machine_sig:
+            closed = image[cl_closed] is True
+            both = both or (closed and image[cl_open] is True)
+            without = without or (closed and image[part] is not True)
         self._check(image, t, "clamp_switches_both_on", both)
         self._check(image, t, "clamp_closed_without_part", without)
         k = self._unload_at
         self._check(image, t, "fixture_part_after_unload",
-                    image[self.machine_sig[k]["mc_part"]] is True and self._unloaded
+                    image[self.machine_sig[k][2]] is True and self._unloaded
                     and self._job_over(self._unload_retract[k], image))
 
     # --- helpers -----------------------------------------------------------------------------
