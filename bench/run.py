@@ -1,6 +1,6 @@
 """Simulation speed of the cell: real-time factor, where the wall time goes, scaling (issue 6).
 
-    python bench/run.py [--slice-s 600] [--scenarios ...] [--replay-s 120] [--parts 10 50 200]
+    python bench/run.py [--slice-s 600] [--scenarios ...] [--replay-s 600] [--parts 10 50 200]
                         [--sweep-s 60] [--sweep-reps 3] [--no-skip] [--json PATH]
 
 For the default scenario and the double-gripper one, in one process:
@@ -20,8 +20,13 @@ For the default scenario and the double-gripper one, in one process:
   parts in the system (a part pool of that size,
   arrivals every 2 s and a belt queue of that size: the belt fills up to what it holds, the rest
   waits in the store asleep);
-- sweep scaling: the same set of short runs (different seeds) with 1 and 2 worker processes,
-  timed in alternation a few times (`--sweep-reps`); the speed-up is the median pair's.
+- sweep scaling: `workcell sweep` (cell.sweep) of the same set of short runs (different seeds)
+  with 1 and 2 worker processes, timed in alternation a few times (`--sweep-reps`); the speed-up
+  is the median pair's;
+- the physics ceiling: the real-time factor the loop would reach if everything but raw mj_step
+  cost nothing (the replay's simulated time over its raw steps' time), and if besides every step
+  taken cost no more than the cheapest 5 % of them; with the largest physics step the scan and
+  path periods allow (the loop needs both to be whole multiples of it);
 - the simulated time coasted without physics by quiescent-time skipping (cell.sim.quiescence,
   the scenario's `run.skip_quiescent`; `--no-skip` turns it off for every run to compare); the
   coasting's own cost is counted under physics.
@@ -35,7 +40,7 @@ import argparse
 import contextlib
 import dataclasses
 import json
-import multiprocessing as mp
+import math
 import os
 import platform
 import time
@@ -47,6 +52,7 @@ from rich.console import Console
 
 from cell.runner import build_cell, scenario_with
 from cell.scenario import load
+from cell.sweep import sweep
 
 ROOT = Path(__file__).resolve().parents[1]
 SHIFT_S = 28_800.0                     # an 8-hour shift, s (issue 6)
@@ -65,6 +71,7 @@ FOUR_MACHINES_NOTE = (
     "project does not build yet.")
 TARGET_OVERHEAD = 0.15                 # issue 6: loop at most 15 % over raw mj_step
 TARGET_SCALING = 1.9                   # issue 6: 1 -> 2 workers
+REPLAY_S = 600.0                       # the raw mj_step replay: the README's slice
 PROGRESS_CHUNK_S = 60.0               # simulated seconds between progress updates
 SKIP = {"off": False}                  # --no-skip: run.skip_quiescent = false in every run
 
@@ -124,6 +131,8 @@ def _run(name: str, sim_s: float, seed: int = 1, **changes: Any) -> dict[str, An
             "scenario": name, "sim_s": sim.t, "wall_s": wall - hooks, "build_s": build_s,
             "rtf": sim.t / (wall - hooks), "cpu_s": cpu, "rtf_cpu": sim.t / max(cpu, 1e-9),
             "steps": sim.steps, "dt_s": cell.plant.m.opt.timestep,
+            "scan_s": sc.run.scan_s, "path_period_s": 1.0 / sc.run.path_rate_hz,
+            "largest_dt_s": _largest_dt_s(sc.run.scan_s, 1.0 / sc.run.path_rate_hz),
             "split_s": {"physics": sim.wall_physics_s, "controllers": sim.wall_controllers_s,
                         "signals": sim.wall_io_s, "recording": sim.wall_record_s, "loop": loop},
             "us_per_step_physics": sim.wall_physics_s / max(sim.steps - (quiet.skipped_steps if quiet else 0), 1) * 1e6,
@@ -134,6 +143,12 @@ def _run(name: str, sim_s: float, seed: int = 1, **changes: Any) -> dict[str, An
             "events": len(cell.events)}
 
 
+def _largest_dt_s(scan_s: float, path_period_s: float) -> float:
+    """The largest physics step that divides both the PLC scan and the path-update period (the
+    loop requires both to be whole multiples of it): their greatest common divisor, to 1 us."""
+    return math.gcd(round(scan_s * 1e6), round(path_period_s * 1e6)) * 1e-6
+
+
 def _replay(name: str, sim_s: float) -> dict[str, Any]:
     """Raw mj_step on a copy of each state the loop steps from (see the module docstring)."""
     sc = _scenario(name, sim_s, 1)
@@ -141,6 +156,7 @@ def _replay(name: str, sim_s: float) -> dict[str, Any]:
     m, sim = cell.plant.m, cell.sim
     shadow = mujoco.MjData(m)
     raw, copy = [0.0], [0.0]
+    per_step: list[float] = []    # raw s per step of each call
     clock = time.perf_counter
 
     def step(model: mujoco.MjModel, data: mujoco.MjData, nstep: int = 1) -> None:
@@ -151,6 +167,7 @@ def _replay(name: str, sim_s: float) -> dict[str, Any]:
         w2 = clock()
         copy[0] += w1 - w0
         raw[0] += w2 - w1
+        per_step.append((w2 - w1) / nstep)
         mujoco.mj_step(model, data, nstep=nstep)
 
     sim.step_fn = step
@@ -160,22 +177,24 @@ def _replay(name: str, sim_s: float) -> dict[str, Any]:
     same = bool((shadow.qpos == cell.plant.d.qpos).all())
     # The loop's own run of the same steps: everything but the shadow's copy and raw step.
     loop_s = wall - copy[0] - raw[0]
+    stepped = sim.steps - (sim.quiet.skipped_steps if sim.quiet is not None else 0)
+    cheapest = sorted(per_step)[len(per_step) // 20] if per_step else 0.0   # 5th percentile
     return {"sim_s": sim.t, "raw_mj_step_s": raw[0], "steps": sim.steps,
-            "raw_us_per_step": raw[0] / max(sim.steps, 1) * 1e6, "last_state_identical": same,
-            "loop_s": loop_s, "loop_over_raw": loop_s / raw[0] if raw[0] > 0 else None}
-
-
-def _sweep_task(seed: int, sim_s: float) -> float:
-    w = time.perf_counter()
-    _run("robot_centred", sim_s, seed=seed)
-    return time.perf_counter() - w
+            "stepped": stepped, "raw_us_per_step": raw[0] / max(stepped, 1) * 1e6,
+            "raw_us_per_step_p05": cheapest * 1e6, "last_state_identical": same,
+            "loop_s": loop_s, "loop_over_raw": loop_s / raw[0] if raw[0] > 0 else None,
+            # What the loop could reach if everything but mj_step cost nothing: the simulated
+            # time over the raw steps' time; and if, besides, every step taken cost no more
+            # than the cheapest 5 % of them.
+            "physics_ceiling_rtf": sim.t / raw[0] if raw[0] > 0 else None,
+            "physics_floor_ceiling_rtf": sim.t / (stepped * cheapest) if cheapest > 0 else None}
 
 
 def _sweep(workers: int, seeds: list[int], sim_s: float) -> float:
-    """Wall time of all runs with `workers` processes."""
+    """Wall time of `workcell sweep` (cell.sweep) over the seeds with `workers` processes."""
+    sets = [("run.skip_quiescent", [False])] if SKIP["off"] else []
     w = time.perf_counter()
-    with mp.get_context("fork").Pool(workers) as pool:
-        pool.starmap(_sweep_task, [(s, sim_s) for s in seeds])
+    sweep("robot_centred", sets, seeds, duration_s=sim_s, workers=workers)
     return time.perf_counter() - w
 
 
@@ -184,8 +203,8 @@ def _table(results: dict[str, Any]) -> None:
     con = Console(width=150)
     t = Table(title=f"workcell speed ({results['machine']['cpus']} cpus, slice {results['slice_s']:g} s)")
     for col in ("scenario", "RTF", "RTF cpu", "shift wall s", "physics", "controllers", "signals",
-                "recording", "loop", "us/step phys", "loop/raw mj_step", "awake trees", "contacts",
-                "skipped"):
+                "recording", "loop", "us/step phys", "loop/raw mj_step", "ceiling RTF",
+                "awake trees", "contacts", "skipped"):
         t.add_column(col, justify="right")
     for r in results["runs"]:
         sp = r["split_s"]
@@ -195,9 +214,12 @@ def _table(results: dict[str, Any]) -> None:
         t.add_row(r["scenario"], f"{r['rtf']:.1f}", f"{r['rtf_cpu']:.1f}", f"{SHIFT_S / r['rtf']:.0f}", pct["physics"],
                   pct["controllers"], pct["signals"], pct["recording"], pct["loop"],
                   f"{r['us_per_step_physics']:.1f}", f"{ratio:.2f}" if ratio else "-",
+                  _ceiling(r["replay"]),
                   f"{r['mean_awake_trees']:.1f}/{r['ntree']}", f"{r['mean_contacts']:.1f}",
                   f"{100 * r['skipped_s'] / r['sim_s']:.0f} %" if r["skip_quiescent"] else "off")
     con.print(t)
+    for r in results["runs"]:
+        con.print(_verdict(r, results["targets"]["rtf"]))
     s = Table(title="cost as the work grows (parts in the system)")
     for col in ("parts (pool)", "released", "RTF", "us/step phys", "us/scan logic", "awake trees", "contacts"):
         s.add_column(col, justify="right")
@@ -223,6 +245,27 @@ def _table(results: dict[str, Any]) -> None:
     con.print(f"sweep of {sc['runs']} runs x {sc['sim_s']:g} s, 1/2 workers: {each}: median "
               f"{sc['speedup']:.2f}x (of {', '.join(f'{r:.2f}' for r in sc['speedups'])}; load "
               f"average at start {sc['loadavg']:.2f})")
+
+
+def _ceiling(rep: dict[str, Any]) -> str:
+    a, b = rep.get("physics_ceiling_rtf"), rep.get("physics_floor_ceiling_rtf")
+    return "-" if a is None else f"{a:.0f}" + ("" if b is None else f" ({b:.0f})")
+
+
+def _verdict(r: dict[str, Any], target: float) -> str:
+    """Whether the target real-time factor is within reach of the physics alone."""
+    rep = r["replay"]
+    a, b = rep.get("physics_ceiling_rtf"), rep.get("physics_floor_ceiling_rtf")
+    if a is None or b is None:
+        return f"{r['scenario']}: no physics step taken in the replay"
+    return (f"{r['scenario']}: raw mj_step alone, the loop at no cost: RTF {a:.0f} over the "
+            f"replay's {rep['sim_s']:g} s ({rep['raw_us_per_step']:.0f} us per step taken, "
+            f"{rep['stepped']} steps); RTF {b:.0f} if every step cost the cheapest 5 % "
+            f"({rep['raw_us_per_step_p05']:.0f} us). Step {1e3 * r['dt_s']:g} ms; the largest "
+            f"that divides the {1e3 * r['scan_s']:g} ms scan and the "
+            f"{1e3 * r['path_period_s']:g} ms path period: {1e3 * r['largest_dt_s']:g} ms. "
+            f"Target {target:g}: {'within' if max(a, b) >= target else 'beyond'} reach of the "
+            f"physics.")
 
 
 def _picture(results: dict[str, Any], path: Path) -> None:
@@ -295,7 +338,9 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     ap.add_argument("--shift", action="store_true", help="simulate the whole 8-hour shift "
                     "(the default; overrides --slice-s)")
     ap.add_argument("--scenarios", nargs="*", default=list(SCENARIOS))
-    ap.add_argument("--replay-s", type=float, default=120.0, help="slice of the raw mj_step replay")
+    ap.add_argument("--replay-s", type=float, default=REPLAY_S,
+                    help=f"slice of the raw mj_step replay (default {REPLAY_S:g} s, or the slice "
+                         "if shorter)")
     ap.add_argument("--parts", type=int, nargs="*", default=[10, 50, 200])
     ap.add_argument("--machines", type=int, nargs="*", default=sorted(MACHINE_SCENARIOS),
                     help="machining centres around the robot (scenarios of MACHINE_SCENARIOS)")

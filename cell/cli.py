@@ -1,4 +1,4 @@
-"""The `workcell` command line: run, check, sequence, replay, bench, robot demo.
+"""The `workcell` command line: run, sweep, check, sequence, replay, robot demo.
 
 Every `CellError` becomes one line on stderr and exit code 2; no traceback reaches the user for
 bad input.
@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
 
@@ -33,6 +34,24 @@ def _parser() -> argparse.ArgumentParser:
                      help="frames per simulated second in the recording (default 30)")
     run.add_argument("--timeline", metavar="PNG", help="draw the cell's Gantt timeline to a PNG")
     run.add_argument("--quiet", action="store_true", help="no progress bar")
+
+    sw = sub.add_parser("sweep", help="run a scenario over a grid of values and seeds, in "
+                        "parallel", description="Run a scenario over every combination of the "
+                        "--set values and the seeds, in worker processes; print a table, "
+                        "optionally write JSON and a picture.")
+    sw.add_argument("scenario", nargs="?", help="scenario file or name (default: robot_centred)")
+    sw.add_argument("--set", action="append", default=[], metavar="KEY=V1,V2",
+                    help="a scenario key and its values, e.g. machine.machining_time_s=4,6,8 "
+                         "(TOML values; repeat for more keys; machines.1.KEY for [[machines]])")
+    sw.add_argument("--seeds", metavar="LIST", help="seeds, e.g. 1,2,3 or 1-4 (default: the "
+                    "scenario's run.seed)")
+    sw.add_argument("--parts", type=int, help="stop each run after N finished parts")
+    sw.add_argument("--duration", type=float, metavar="S", help="stop each run after S simulated seconds")
+    sw.add_argument("--workers", type=int, default=os.cpu_count() or 1,
+                    help="worker processes (default: one per CPU)")
+    sw.add_argument("--json", metavar="PATH|-", help="write the results as JSON ('-' for stdout)")
+    sw.add_argument("--png", metavar="PATH", help="draw cycle time and throughput to a PNG")
+    sw.add_argument("--quiet", action="store_true", help="no progress bar")
 
     chk = sub.add_parser("check", help="validate a scenario (keys, types, ranges, reach)")
     chk.add_argument("scenario", nargs="?")
@@ -70,6 +89,8 @@ def main(argv: list[str] | None = None) -> int:
 def _dispatch(args: argparse.Namespace) -> int:
     if args.command == "run":
         return _run(args)
+    if args.command == "sweep":
+        return _sweep(args)
     if args.command == "check":
         from cell.check import check_scenario
         print(check_scenario(args.scenario))
@@ -126,4 +147,39 @@ def _run(args: argparse.Namespace) -> int:
     if args.timeline:
         from cell.timeline import draw_timeline
         draw_timeline(report, Path(args.timeline))
+    return 0
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    from cell import sweep
+    from cell.scenario import load
+    _check_run_flags(argparse.Namespace(parts=args.parts, duration=args.duration, seed=None,
+                                        rrd_rate=30.0))
+    sets = [sweep.parse_set(a) for a in args.set]
+    seeds = sweep.parse_seeds(args.seeds) if args.seeds else [load(args.scenario).run.seed]
+    bar = None
+    if not args.quiet and sys.stderr.isatty():
+        from rich.progress import Progress
+        bar = Progress(transient=True)
+        bar.start()
+        task = bar.add_task("sweep", total=None)
+
+    def on_point(done: int, total: int) -> None:
+        if bar is not None:
+            bar.update(task, completed=done, total=total)
+
+    try:
+        result = sweep.sweep(args.scenario, sets, seeds, parts=args.parts,
+                             duration_s=args.duration, workers=args.workers, on_point=on_point)
+    finally:
+        if bar is not None:
+            bar.stop()
+    if args.json == "-":
+        sweep.write_json(result, "-")
+    else:
+        print(sweep.format_table(result), end="")
+        if args.json:
+            sweep.write_json(result, args.json)
+    if args.png:
+        sweep.picture(result, Path(args.png))
     return 0

@@ -8,6 +8,8 @@ import json
 import sys
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -33,6 +35,14 @@ def test_bench_writes_every_figure(tmp_path: Path) -> None:
         assert r["replay"]["last_state_identical"] is True
         assert r["loop_over_raw"] > 1.0   # the loop includes the raw steps
         assert r["shift_wall_s"] > 0.0
+        rep = r["replay"]
+        # The ceilings: the replay's simulated time over its raw steps' time, and over the
+        # steps taken at the cheapest 5 % of a step's raw cost.
+        assert rep["physics_ceiling_rtf"] == rep["sim_s"] / rep["raw_mj_step_s"]
+        assert rep["physics_floor_ceiling_rtf"] == pytest.approx(
+            rep["sim_s"] / (rep["stepped"] * rep["raw_us_per_step_p05"] * 1e-6))
+        assert 0 < rep["stepped"] <= rep["steps"]
+        assert r["largest_dt_s"] == pytest.approx(0.002) and r["dt_s"] == pytest.approx(0.002)
     assert res["parts_sweep"][0]["parts"] == 10
     sc = res["scaling"]
     assert len(sc["speedups"]) == 1 and sc["speedup"] == sc["speedups"][0] > 0.0
@@ -40,3 +50,12 @@ def test_bench_writes_every_figure(tmp_path: Path) -> None:
     assert res["machines_sweep"][1]["scenario"] == "robot_centred_2mc"
     assert "4 machines: not measured" in res["machines_note"]
     assert out.with_suffix(".png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_largest_step_divides_scan_and_path_period() -> None:
+    largest = _bench()._largest_dt_s
+    assert largest(0.010, 0.004) == pytest.approx(0.002)    # 10 ms scan, 250 Hz path update
+    assert largest(0.010, 0.005) == pytest.approx(0.005)    # 200 Hz
+    assert largest(0.010, 0.010) == pytest.approx(0.010)
+    assert largest(0.012, 0.008) == pytest.approx(0.004)
+    assert largest(0.010, 1 / 300) == pytest.approx(1e-6)   # no common step but the microsecond

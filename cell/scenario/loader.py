@@ -35,8 +35,52 @@ def resolve_path(name: str | Path | None) -> Path:
     raise ScenarioError(f"{name}: no such scenario file (ready ones in scenarios/: {known})")
 
 
-def load(name: str | Path | None = None) -> Scenario:
-    """Read and validate a scenario file; see `resolve_path` for how `name` is found."""
+def load(name: str | Path | None = None,
+         overrides: typing.Mapping[str, Any] | None = None) -> Scenario:
+    """Read and validate a scenario file; see `resolve_path` for how `name` is found.
+
+    `overrides` maps dotted keys (`machine.machining_time_s`, `machines.1.xyz`: a number picks
+    an entry of a `[[...]]` list) to TOML values that replace the file's (what `workcell sweep
+    --set` passes). The file is checked first, then the result, whose errors name the file
+    "with --set" and the key.
+    """
+    scenario = _load(name)
+    if not overrides:
+        return scenario
+    path = resolve_path(name)
+    data = tomllib.loads(path.read_text())
+    label = f"{path} with --set"
+    for key, value in overrides.items():
+        _override(data, key, value, label)
+    return _validate(data, label, str(path))
+
+
+def _override(data: dict[str, Any], key: str, value: Any, file: str) -> None:
+    """Set dotted `key` of the TOML table `data` to `value`, making tables as needed."""
+    parts = key.split(".")
+    if not all(parts):
+        raise ScenarioError(f"{file}: {key}: expected a dotted key such as "
+                            "machine.machining_time_s")
+    node: Any = data
+    for i, part in enumerate(parts[:-1]):
+        where = ".".join(parts[:i + 1])
+        if isinstance(node, list):
+            if not part.isdigit() or int(part) >= len(node):
+                raise ScenarioError(f"{file}: {where}: expected an index below {len(node)} "
+                                    f"of the [[{'.'.join(parts[:i])}]] list, got '{part}'")
+            node = node[int(part)]
+        elif isinstance(node, dict):
+            node = node.setdefault(part, {})
+        else:
+            raise ScenarioError(f"{file}: {where}: expected a table to set {key} in, got "
+                                f"{_show(node)}")
+    if not isinstance(node, dict):
+        raise ScenarioError(f"{file}: {'.'.join(parts[:-1])}: expected a table to set {key} in, "
+                            f"got {_show(node)}")
+    node[parts[-1]] = value
+
+
+def _load(name: str | Path | None) -> Scenario:
     path = resolve_path(name)
     try:
         data = tomllib.loads(path.read_text())
@@ -46,10 +90,15 @@ def load(name: str | Path | None = None) -> Scenario:
         raise ScenarioError(f"{path}: not a text file (expected a TOML scenario)") from None
     except OSError as exc:
         raise ScenarioError(f"{path}: cannot read: {exc.strerror}") from None
-    scenario = from_dict(Scenario, data, str(path))
-    _check_part(scenario, str(path))
-    scenario = _with_machines(scenario, data, str(path))
-    return dataclasses.replace(scenario, source=str(path))
+    return _validate(data, str(path), str(path))
+
+
+def _validate(data: dict[str, Any], file: str, source: str) -> Scenario:
+    """The Scenario of a TOML table; errors name `file`."""
+    scenario = from_dict(Scenario, data, file)
+    _check_part(scenario, file)
+    scenario = _with_machines(scenario, data, file)
+    return dataclasses.replace(scenario, source=source)
 
 
 def _with_machines(scenario: Scenario, data: dict[str, Any], file: str) -> Scenario:
