@@ -261,8 +261,9 @@ def picture(result: dict[str, Any], path: Path) -> None:
     ax.set_title(f"{result['scenario']}: cycle time")
     bx.set_title("throughput")
     n_seeds = len(result["seeds"])
+    spread = "; bars: range over the seeds" if n_seeds > 1 else ""
     fig.suptitle(f"sweep of {len(result['points'])} runs ({n_seeds} seed{'s' * (n_seeds > 1)} "
-                 "per point; bars: range over the seeds)", fontsize=9)
+                 f"per point{spread})", fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
