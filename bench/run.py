@@ -21,8 +21,8 @@ For the default scenario and the double-gripper one, in one process:
   arrivals every 2 s and a belt queue of that size: the belt fills up to what it holds, the rest
   waits in the store asleep);
 - sweep scaling: `workcell sweep` (cell.sweep) of the same set of short runs (different seeds)
-  with 1 and 2 worker processes, timed in alternation a few times (`--sweep-reps`); the speed-up
-  is the median pair's;
+  with 1 and 2 worker processes, timed in alternation a few times (`--sweep-reps`, every other
+  pair in the other order); the speed-up is the median pair's;
 - the physics ceiling: the real-time factor the loop would reach if everything but raw mj_step
   cost nothing (the replay's simulated time over its raw steps' time), and if besides every step
   taken cost no more than the cheapest 5 % of them; with the largest physics step the scan and
@@ -346,7 +346,7 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
                     help="machining centres around the robot (scenarios of MACHINE_SCENARIOS)")
     ap.add_argument("--sweep-s", type=float, default=60.0, help="simulated seconds per sweep run")
     ap.add_argument("--sweep-runs", type=int, default=4)
-    ap.add_argument("--sweep-reps", type=int, default=3, help="alternating 1/2-worker timings")
+    ap.add_argument("--sweep-reps", type=int, default=5, help="alternating 1/2-worker timings")
     ap.add_argument("--no-skip", action="store_true", help="run.skip_quiescent = false everywhere")
     ap.add_argument("--json", type=Path, default=ROOT / "bench" / "results" / "run.json")
     args = ap.parse_args(argv)
@@ -384,11 +384,16 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     seeds = list(range(1, args.sweep_runs + 1))
     load_avg = os.getloadavg()[0]   # other processes on the machine share the cores
     # The cores' speed drifts on this kind of machine (a virtual one: +-20 % within a minute), so
-    # 1 and 2 workers are timed in alternation and the speed-up is the median of the pairs.
+    # 1 and 2 workers are timed in alternation, every other pair in the other order (a steady
+    # drift then favours neither), and the speed-up is the median of the pairs.
     pairs = []
-    for _ in range(args.sweep_reps):
-        w1 = _sweep(1, seeds, args.sweep_s)
-        w2 = _sweep(2, seeds, args.sweep_s)
+    for rep in range(args.sweep_reps):
+        if rep % 2:
+            w2 = _sweep(2, seeds, args.sweep_s)
+            w1 = _sweep(1, seeds, args.sweep_s)
+        else:
+            w1 = _sweep(1, seeds, args.sweep_s)
+            w2 = _sweep(2, seeds, args.sweep_s)
         pairs.append((w1, w2))
     ratios = sorted(w1 / w2 for w1, w2 in pairs)
     results["scaling"] = {"runs": len(seeds), "sim_s": args.sweep_s,

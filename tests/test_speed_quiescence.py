@@ -67,10 +67,14 @@ def test_same_cycle_times_within_one_scan(runs: dict[str, dict]) -> None:
     assert np.all(np.abs(fast - ref) <= runs["ref"]["scan_s"] + 1e-9)
 
 
-def test_coast_clock_matches_mj_step() -> None:
-    """Coasting k steps adds the timestep as mj_step does; the spindle turns by qvel * k * dt."""
+@pytest.mark.parametrize("twins", [True, False])
+def test_coast_clock_matches_mj_step(twins: bool) -> None:
+    """Coasting k steps adds the timestep as mj_step does; the spindle (turning at 80 rad/s, its
+    servo commanding 0) runs down as mj_step runs it, stepped alone by its twin, or without the
+    twin turns on by qvel * k * dt."""
     cell = build_cell(scenario_with(load("robot_centred"), 0, 1.0, 1))
     q, d, m = cell.sim.quiet, cell.plant.d, cell.plant.m
+    q.use_twins = twins
     d.qvel[q._sp_dof] = 80.0
     ref = mujoco.MjData(m)
     mujoco.mj_copyData(ref, m, d)
@@ -78,7 +82,12 @@ def test_coast_clock_matches_mj_step() -> None:
     a0 = float(d.qpos[q._sp_qadr])
     q.coast(7)
     assert d.time == ref.time
-    assert d.qpos[q._sp_qadr] == pytest.approx(a0 + 80.0 * 7 * m.opt.timestep, rel=1e-12)
+    if twins:
+        assert d.qpos[q._sp_qadr] == pytest.approx(ref.qpos[q._sp_qadr], rel=1e-12)
+        assert d.qvel[q._sp_dof] == pytest.approx(ref.qvel[q._sp_dof], rel=1e-12)
+        assert d.qvel[q._sp_dof] < 80.0   # it ran down
+    else:
+        assert d.qpos[q._sp_qadr] == pytest.approx(a0 + 80.0 * 7 * m.opt.timestep, rel=1e-12)
     assert q.skipped_steps == 7
 
 
@@ -104,16 +113,24 @@ def test_spindle_gap_bound_holds_in_the_simulation() -> None:
 
 
 def test_spindle_tolerance_adds_coasting_with_the_same_events(runs: dict[str, dict]) -> None:
-    """Coasting only once the spindle is steady to acc_tol coasts less, and gives the same events
-    at the same scans as the default."""
-    sc = scenario_with(load("robot_centred"), 0, SIM_S, 1)
-    cell = build_cell(sc)
-    cell.sim.quiet.spindle_acc_tol = cell.sim.quiet.acc_tol
-    cell.sim.advance(SIM_S)
-    strict, fast = cell.sim.quiet.skipped_s, runs["skip"]["skipped_s"]
-    assert fast > strict + 1.0   # about 0.7 s more per spin-up
-    ev = [(e["t"], e["kind"], e["detail"]) for e in cell.events]
-    assert ev == [(e["t"], e["kind"], e["detail"]) for e in runs["skip"]["events"]]
+    """Without the spindle's twin (cell.sim.twin), the spindle coasts held at its speed once within
+    the gap of it: coasting only once it is steady to acc_tol coasts less, and gives the same
+    events at the same scans; the twin, stepping the spindle alone through its run-ups and
+    run-downs, coasts more than either, with the same events at the same scans."""
+    skipped, events = {}, {}
+    for rule in ("strict", "gap"):
+        cell = build_cell(scenario_with(load("robot_centred"), 0, SIM_S, 1))
+        q = cell.sim.quiet
+        q.use_twins = False
+        if rule == "strict":
+            q.spindle_acc_tol = q.acc_tol
+        cell.sim.advance(SIM_S)
+        skipped[rule] = q.skipped_s
+        events[rule] = [(e["t"], e["kind"], e["detail"]) for e in cell.events]
+    assert skipped["gap"] > skipped["strict"] + 1.0   # about 0.7 s more per spin-up
+    assert runs["skip"]["skipped_s"] > skipped["gap"] + 3.0   # the run-ups and run-downs too
+    assert events["strict"] == events["gap"] == [(e["t"], e["kind"], e["detail"])
+                                                 for e in runs["skip"]["events"]]
 
 
 @pytest.mark.parametrize("name, sim_s", [("fault_machine", 60.0), ("safety_intrusion", 40.0),

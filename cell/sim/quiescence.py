@@ -8,19 +8,24 @@ when, over the scan just run,
   bit-identical before and after the scan: no release, park, weld, belt or actuator command);
 - no dropped part is falling;
 - every degree of freedom is still: |qvel| below `vel_tol` (rad/s or m/s) and |qacc| below
-  `acc_tol`, except the spindles (one per machining centre), each of which turns at a steady
-  speed: within `SPINDLE_GAP_RAD_S` of the speed its servo settles at (below), and the turning of
-  a part held in a gripper, within `HELD_SPIN_TOL_RAD_S` (below).
-Then MuJoCo is not stepped for that period: the clock advances by the same additions of the
-timestep that `mj_step` makes, each spindle's angle by qvel * dt (its angle is observed by
-nothing; the speed switch reads its velocity), every other state stays as it is (sleeping parts
-stay bit-identical). The controllers still scan every period and the servo runs every path tick, so
-every timer, timeout, accumulator and scheduled event (machine cycle end, arrivals, scenario
-events, pallet swap, part machining time) is met at the same scan as without skipping: the first
-scan that changes anything ends the coast and the physics resumes from the held state. What is
-not reproduced is the sub-tolerance settling (below `vel_tol`) the skipped steps would have made.
+  `acc_tol`, except the spindles (one per machining centre), which may run up, down or steady
+  while they touch nothing (each is stepped by its twin, below), and the turning of a part held
+  in a gripper, within `HELD_SPIN_TOL_RAD_S` (below).
+Then the cell's MuJoCo model is not stepped for that period: the clock advances by the same
+additions of the timestep that `mj_step` makes, each spindle is stepped alone by MuJoCo in its
+one-tree twin (cell.sim.twin: the same motion and speed sensor as in the whole cell, to
+rounding), every other state stays as it is (sleeping parts stay bit-identical). The
+controllers still scan every period and the servo runs every path tick, so every timer, timeout,
+accumulator and scheduled event (machine cycle end, arrivals, scenario events, pallet swap, part
+machining time) is met at the same scan as without skipping: the first scan that changes
+anything ends the coast and the physics resumes from the held state. What is not reproduced is
+the sub-tolerance settling (below `vel_tol`) the skipped steps would have made.
 
-The spindle. Its tree is one hinge with no contact, driven by a velocity servo: below the servo's
+The spindle. Its tree is one hinge with no contact, driven by a velocity servo, and nothing
+couples it to the rest of the cell, so the twin steps it through a run-up or run-down (about 2 s
+of every machining cycle, when the robot waits at the machine) exactly as the cell would: those
+periods coast too. Without a twin (`use_twins` False, or a spindle that is not such a tree) the
+spindle coasts only at a steady speed, held there: below the servo's
 force limit M w' = c (w_cmd - w), with M its inertia and c the servo gain plus joint damping, so
 its speed approaches the command with time constant tau = M / c and the gap still to close is
 exactly |w'| tau. Coasting holds the speed where it is, at most that gap short of where physics
@@ -47,10 +52,13 @@ gripper then coasts where it waits at the machine instead of never.
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import mujoco
 import numpy as np
+
+from cell.sim.twin import TreeTwin
 
 # A still joint (rad/s or m/s): the servo-held arm settles to ~1e-6 rad/s at rest; moving joints of
 # the cell are > 1e-2 (issue 6 brief: judge 'still' by qvel tolerance, e.g. 1e-4 rad/s).
@@ -79,6 +87,17 @@ class Quiescence:
         self.dt = float(m.opt.timestep)
         # Every machine's spindle: (dof, qpos address, acceleration tolerance), in machine order.
         self._spindles = [self._spindle(mm.spindle_act) for mm in c.machines]
+        # Each spindle's one-tree twin (cell.sim.twin; None where it has none), and the geoms of
+        # its body: a twinned spindle coasts through a run-up or run-down, stepped alone, while it
+        # touches nothing.
+        self._twins: list[TreeTwin | None] = [TreeTwin.of(m, int(self._dof_tree_of(dof)))
+                                               for dof, _, _ in self._spindles]
+        self._twin_geoms = np.zeros(m.ngeom, dtype=bool)
+        for tw in self._twins:
+            if tw is not None:
+                g0 = int(m.body_geomadr[tw.body])
+                self._twin_geoms[g0:g0 + int(m.body_geomnum[tw.body])] = True
+        self.use_twins = any(tw is not None for tw in self._twins)
         self._held = plant._held            # gripper -> Part held (or None), the plant's own dict
         self._part_dof = [int(x) for x in c.part_dof]
         self._dof_tree = np.asarray(m.dof_treeid)
@@ -98,6 +117,9 @@ class Quiescence:
         self._snap: tuple[Any, ...] = ()
         self.skipped_s = 0.0       # simulated time coasted, s
         self.skipped_steps = 0     # physics steps not taken
+
+    def _dof_tree_of(self, dof: int) -> int:
+        return int(self.m.dof_treeid[dof])
 
     @property
     def _sp_dof(self) -> int:
@@ -166,6 +188,11 @@ class Quiescence:
         # dofs that may be above acc_tol, each up to its own tolerance: the spindles, and the
         # angular dofs of a held part that turns slower than HELD_SPIN_TOL_RAD_S.
         loose = self._spindles
+        if self.use_twins:
+            if self._twin_geoms[self.d.contact.geom[:self.d.ncon]].any():
+                return False   # a spindle touches something: its twin would not know
+            loose = [(dof, qadr, math.inf if tw is not None else tol)
+                     for (dof, qadr, tol), tw in zip(self._spindles, self._twins)]
         for part in self._held.values():
             if part is not None:
                 w0 = self._part_dof[part.body] + 3
@@ -235,7 +262,11 @@ class Quiescence:
         for _ in range(k):
             t += dt            # the same additions mj_step makes
         d.time = t
-        for dof, qadr, _ in self._spindles:
-            d.qpos[qadr] += float(d.qvel[dof]) * dt * k
+        twins = self._twins if self.use_twins else [None] * len(self._spindles)
+        for (dof, qadr, _), tw in zip(self._spindles, twins):
+            if tw is not None:
+                tw.step(d, k)   # MuJoCo steps the spindle alone (runs up, down or steady)
+            else:
+                d.qpos[qadr] += float(d.qvel[dof]) * dt * k
         self.skipped_s += k * dt
         self.skipped_steps += k
