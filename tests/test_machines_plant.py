@@ -296,6 +296,23 @@ def test_quiescence_lets_every_spindle_turn(two) -> None:
     d.qacc[:] = 0.0
     d.tree_awake[:] = 1
     d.qvel[spindles] = 80.0
+    adrs = [int(m.joint(f"{mc}/spindle").qposadr[0]) for mc in ("mc1", "mc2")]
+    # With their twins (the default) both spindles may run up or down during a coast, and the
+    # coast steps each alone: at 80 rad/s with the servo commanding 0, they run down.
+    assert quiet.use_twins and quiet.still()
+    d.qacc[spindles[1]] = -100.0
+    assert quiet.still()
+    d.qacc[spindles[1]] = 0.0
+    angles = d.qpos[adrs].copy()
+    quiet.coast(5)
+    quiet.flush()
+    turned = d.qpos[adrs] - angles
+    assert np.all((turned > 0.0) & (turned < 80.0 * 5 * m.opt.timestep))
+    assert np.all(d.qvel[spindles] < 80.0)
+    # Without them, each spindle coasts held at a steady speed, within its own tolerance.
+    quiet.use_twins = False
+    d.qvel[spindles] = 80.0
+    d.qacc[:] = 0.0
     assert quiet.still()
     (_, _, tol), = quiet._more_spindles
     d.qacc[spindles[1]] = 0.5 * tol
@@ -303,9 +320,9 @@ def test_quiescence_lets_every_spindle_turn(two) -> None:
     d.qacc[spindles[1]] = 2.0 * tol
     assert not quiet.still()
     d.qacc[spindles[1]] = 0.0
-    angles = d.qpos[[int(m.joint(f"{mc}/spindle").qposadr[0]) for mc in ("mc1", "mc2")]].copy()
+    angles = d.qpos[adrs].copy()
     quiet.coast(5)
-    turned = d.qpos[[int(m.joint(f"{mc}/spindle").qposadr[0]) for mc in ("mc1", "mc2")]] - angles
+    turned = d.qpos[adrs] - angles
     np.testing.assert_allclose(turned, 80.0 * 5 * m.opt.timestep, rtol=1e-12)
 
 

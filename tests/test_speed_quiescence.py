@@ -81,6 +81,7 @@ def test_coast_clock_matches_mj_step(twins: bool) -> None:
     mujoco.mj_step(m, ref, nstep=7)
     a0 = float(d.qpos[q._sp_qadr])
     q.coast(7)
+    q.flush()   # the twins' trees move when the state is next read
     assert d.time == ref.time
     if twins:
         assert d.qpos[q._sp_qadr] == pytest.approx(ref.qpos[q._sp_qadr], rel=1e-12)

@@ -24,15 +24,19 @@ def _tree(m: mujoco.MjModel, act: int) -> int:
     return int(m.dof_treeid[m.jnt_dofadr[m.actuator_trnid[act, 0]]])
 
 
-def test_every_spindle_has_a_twin_and_nothing_else_does() -> None:
+def test_the_machines_trees_have_twins_and_nothing_else() -> None:
     for name in ("robot_centred", "robot_centred_2mc"):
         cell = _cell(name, 0.0)
         m = cell.plant.m
-        spindles = {_tree(m, mm.spindle_act) for mm in cell.cmap.machines}
-        twins = {t for t in range(m.ntree) if TreeTwin.of(m, t) is not None}
-        # The robot (a chain), the door and the clamp (on joint limits), the parts (free
-        # joints, contacts) have none.
-        assert twins == spindles and len(spindles) == len(cell.cmap.machines)
+        machine = {_tree(m, act) for mm in cell.cmap.machines
+                   for act in (mm.spindle_act, mm.door_act, mm.clamp_act)}
+        twins = {t: TreeTwin.of(m, t) for t in range(m.ntree)}
+        # The robot (a chain of bodies) and the parts (free joints) have none.
+        assert {t for t, tw in twins.items() if tw is not None} == machine
+        assert len(machine) == 3 * len(cell.cmap.machines)
+        for mm in cell.cmap.machines:
+            assert not twins[_tree(m, mm.spindle_act)].slide
+            assert twins[_tree(m, mm.door_act)].slide and twins[_tree(m, mm.clamp_act)].slide
 
 
 @pytest.mark.parametrize("w_cmd", [837.8, 0.0])
@@ -106,3 +110,89 @@ def test_coasting_with_the_twin_keeps_every_event_on_its_scan() -> None:
     assert twin[0] == plain[0] == ref[0]
     assert np.all(np.abs(twin[1] - ref[1]) <= 0.010 + 1e-9)
     assert twin[2] > plain[2] + 0.08 * 65.0
+
+
+def test_the_twin_moves_the_door_as_the_cell_does() -> None:
+    """The door (a slide on joint limits, gravity compensated, a force-limited position servo)
+    closing from open and coming to rest on its lower limit: the same position, speed and
+    geom pose as in the whole cell to 1e-10 m."""
+    cell = _cell()
+    m, d = cell.plant.m, cell.plant.d
+    mm = cell.cmap.machines[0]
+    tw = TreeTwin.of(m, _tree(m, mm.door_act))
+    big, mirror = mujoco.MjData(m), mujoco.MjData(m)
+    mujoco.mj_copyData(big, m, d)
+    assert big.qpos[tw.qadr] == pytest.approx(m.jnt_range[m.actuator_trnid[mm.door_act, 0], 1])
+    big.ctrl[mm.door_act] = m.actuator_ctrlrange[mm.door_act, 0]   # close
+    mujoco.mj_copyData(mirror, m, big)
+    for _ in range(1500):
+        mujoco.mj_step(m, big)
+        tw.step(mirror, 1)
+        assert abs(mirror.qpos[tw.qadr] - big.qpos[tw.qadr]) <= 1e-10
+        assert abs(mirror.qvel[tw.dof] - big.qvel[tw.dof]) <= 1e-9
+        assert np.abs(mirror.geom_xpos[tw.geoms] - big.geom_xpos[tw.geoms]).max() <= 1e-10
+    assert abs(big.qpos[tw.qadr]) < 1e-3   # closed, on its limit
+
+
+def _arm_in_the_doorway(cell) -> None:
+    """The robot put (and held) at the fixture, its arm through the open door."""
+    m, d = cell.plant.m, cell.plant.d
+    q = cell.robot.planner.joint_target("mc_fixture@gA", "gA", cell.plant.robot_q())
+    adr = cell.cmap.robot_qpos
+    d.qpos[adr] = q
+    d.qvel[:] = 0.0
+    d.ctrl[cell.cmap.robot_act] = q
+    mujoco.mj_forward(m, d)
+    mujoco.mj_step(m, d, nstep=250)   # settle, the door still open
+
+
+def test_a_door_closing_on_the_arm_is_not_coasted_through_it() -> None:
+    """The door closing onto the robot's arm (held still in the doorway): stepped by its twin
+    while clear of everything by more than its travel over the period, by the whole cell's
+    physics once it is not; it stops on the arm where the whole cell's physics alone stops it,
+    and never passes it."""
+    cell = _cell()
+    m, d = cell.plant.m, cell.plant.d
+    mm = cell.cmap.machines[0]
+    _arm_in_the_doorway(cell)
+    tw = TreeTwin.of(m, _tree(m, mm.door_act))
+    d.ctrl[mm.door_act] = m.actuator_ctrlrange[mm.door_act, 0]   # close
+    ref, mixed = mujoco.MjData(m), mujoco.MjData(m)
+    mujoco.mj_copyData(ref, m, d)
+    mujoco.mj_copyData(mixed, m, d)
+    mujoco.mj_step(m, ref, nstep=750)
+    twin_periods = 0
+    for _ in range(150):   # 5-step periods (a 10 ms scan)
+        if tw.clear_by(m, mixed, tw.travel(mixed, 5)):
+            tw.step(mixed, 5)
+            twin_periods += 1
+        else:
+            mujoco.mj_step(m, mixed, nstep=5)
+    door = m.geom("mc1/door").id
+    robot = set(int(b) for b in cell.cmap.robot_bodies)
+    touching = [c for c in ref.contact[:ref.ncon]
+                if door in (c.geom1, c.geom2) and
+                int(m.geom_bodyid[c.geom2 if c.geom1 == door else c.geom1]) in robot]
+    assert touching, "the door should close onto the arm in this set-up"
+    assert ref.qpos[tw.qadr] > 0.05                       # held open by the arm
+    assert twin_periods > 10                             # it coasted down until near the arm
+    assert mixed.qpos[tw.qadr] == pytest.approx(ref.qpos[tw.qadr], abs=2e-3)
+    mujoco.mj_forward(m, mixed)
+    depth = min([c.dist for c in mixed.contact[:mixed.ncon] if door in (c.geom1, c.geom2)] or [0.0])
+    assert depth > -5e-3                                 # resting on it, not through it
+
+
+def test_clear_by_agrees_with_mujocos_distance() -> None:
+    """TreeTwin.clear_by against the distance MuJoCo itself computes from the door to the
+    nearest geom it may touch, with the arm in the doorway: clear for a reach below that
+    distance, not for one above it."""
+    cell = _cell()
+    m, d = cell.plant.m, cell.plant.d
+    _arm_in_the_doorway(cell)
+    tw = TreeTwin.of(m, _tree(m, cell.cmap.machines[0].door_act))
+    ours, others = tw._candidates
+    dist = min(mujoco.mj_geomDistance(m, d, int(g), int(o), 10.0, None) - m.geom_margin[g]
+               - m.geom_margin[o] for g, o in zip(ours, others))
+    assert 0.0 < dist < 1.0
+    assert tw.clear_by(m, d, dist - 2e-3)
+    assert not tw.clear_by(m, d, dist + 2e-3)

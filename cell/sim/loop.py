@@ -101,8 +101,8 @@ class Simulation:
         self.step_fn: Callable[..., None] = mujoco.mj_step
         # Quiescent-time skipping (cell.sim.quiescence): `motion` is the robot controller whose
         # `moving` says whether a trajectory is active (default: the servo object itself).
-        self.quiet = Quiescence(plant, motion if motion is not None else robot_ctrl) \
-            if skip_quiescent else None
+        self.quiet = Quiescence(plant, motion if motion is not None else robot_ctrl,
+                                period_steps=self.n_scan) if skip_quiescent else None
 
     @property
     def t(self) -> float:
@@ -186,6 +186,8 @@ class Simulation:
                 w1 = clock()
                 ctrl += w1 - w0
                 if rec is not None and rec.due(d.time):
+                    if quiet is not None:
+                        quiet.flush()
                     rec.frame(d.time, d)
                     record += clock() - w1
             k = min(n_scan - i_scan, n_path - i_path)
@@ -193,10 +195,14 @@ class Simulation:
             if coast:
                 quiet.coast(k)
             else:
+                if quiet is not None and quiet._pending:
+                    quiet.flush()   # the twins' trees, to where the coast has taken them
                 step(m, d, nstep=k)
             phys += clock() - w1
             i += k
             self.steps = i
+        if quiet is not None:
+            quiet.flush()   # the state whole when the caller looks (counted with the loop)
         total = clock() - w_start
         self.wall_physics_s += phys
         self.wall_logic_s += total - phys

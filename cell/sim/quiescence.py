@@ -9,12 +9,14 @@ when, over the scan just run,
 - no dropped part is falling;
 - every degree of freedom is still: |qvel| below `vel_tol` (rad/s or m/s) and |qacc| below
   `acc_tol`, except the spindles (one per machining centre), which may run up, down or steady
-  while they touch nothing (each is stepped by its twin, below), and the turning of a part held
-  in a gripper, within `HELD_SPIN_TOL_RAD_S` (below).
+  while they touch nothing, each machine's door and clamp, which may move while clear of
+  everything by more than they travel over the period (each of these is stepped by its twin,
+  below), and the turning of a part held in a gripper, within `HELD_SPIN_TOL_RAD_S` (below).
 Then the cell's MuJoCo model is not stepped for that period: the clock advances by the same
-additions of the timestep that `mj_step` makes, each spindle is stepped alone by MuJoCo in its
-one-tree twin (cell.sim.twin: the same motion and speed sensor as in the whole cell, to
-rounding), every other state stays as it is (sleeping parts stay bit-identical). The
+additions of the timestep that `mj_step` makes, each spindle and each moving door or clamp is
+stepped alone by MuJoCo in its one-tree twin (cell.sim.twin: the same motion, joint sensors and
+poses as in the whole cell, to rounding), every other state stays as it is (sleeping parts stay
+bit-identical). The
 controllers still scan every period and the servo runs every path tick, so every timer, timeout,
 accumulator and scheduled event (machine cycle end, arrivals, scenario events, pallet swap, part
 machining time) is met at the same scan as without skipping: the first scan that changes
@@ -37,6 +39,17 @@ spindles: 8000 rpm, tau 0.12 s), far inside a physics step: an edge that falls t
 scan boundary may land one scan away (seen once, in scenarios/fault_machine.toml: a spin-up after
 a fault 5 us earlier). Waiting for |w'| < `acc_tol` instead would keep the physics running
 through the last 0.7 s of every spin-up.
+
+Doors and clamps. Each is one body on a slide, with its position servo and its joint limits, and
+nothing else drives it, so its twin moves it as the cell would while it touches nothing. Before
+a period is coasted with one moving, its twin runs the period ahead (`TreeTwin.travel`: the
+farthest the slide gets from the pose the geoms stand at) and every geom MuJoCo would test
+against the door's or clamp's must be farther away than that travel plus their contact margin
+(`TreeTwin.clear_by`, MuJoCo's own `mj_geomDistance`): a slide moves each of its points by its
+travel, so no contact can begin within the period. Otherwise the physics runs, and the contact
+(a clamp closing on its part, a door on an arm left in the doorway) is the whole cell's
+(`tests/test_speed_twin.py` closes the door onto the arm both ways). About an eighth of the
+default cell's time is a door opening or closing while the robot waits.
 
 A held part. A part welded to the gripper and pressed between its pads keeps turning slowly in
 the grip after the arm has stopped: measured in the double gripper's wait at the machine, 8e-3
@@ -79,8 +92,9 @@ class Quiescence:
     """The loop's quiescence test and coasting; see the module docstring."""
 
     def __init__(self, plant: Any, motion: Any, vel_tol: float = STILL_VEL_TOL,
-                 acc_tol: float = STILL_ACC_TOL) -> None:
+                 acc_tol: float = STILL_ACC_TOL, period_steps: int = 1) -> None:
         self.plant, self.motion = plant, motion
+        self.period_steps = int(period_steps)   # physics steps in a scan period: one coast
         self.vel_tol, self.acc_tol = float(vel_tol), float(acc_tol)
         m, d, c = plant.m, plant.d, plant.cmap
         self.m, self.d = m, d
@@ -97,7 +111,14 @@ class Quiescence:
             if tw is not None:
                 g0 = int(m.body_geomadr[tw.body])
                 self._twin_geoms[g0:g0 + int(m.body_geomnum[tw.body])] = True
-        self.use_twins = any(tw is not None for tw in self._twins)
+        # Each machine's door and clamp (slides): coasted while moving, stepped by their twins,
+        # when clear of everything by more than their travel over the period (TreeTwin.clear_by).
+        slides = [TreeTwin.of(m, self._dof_tree_of(int(m.jnt_dofadr[m.actuator_trnid[act, 0]])))
+                  for mm in c.machines for act in (mm.door_act, mm.clamp_act)]
+        self._slides = [tw for tw in slides if tw is not None and tw.slide]
+        self._moving_slides: list[TreeTwin] = []   # those the coast steps (set by `still`)
+        self._pending = 0                           # steps coasted, not yet flushed to twins
+        self.use_twins = any(tw is not None for tw in self._twins) or bool(self._slides)
         self._held = plant._held            # gripper -> Part held (or None), the plant's own dict
         self._part_dof = [int(x) for x in c.part_dof]
         self._dof_tree = np.asarray(m.dof_treeid)
@@ -148,12 +169,14 @@ class Quiescence:
 
     def before_scan(self, img: Any) -> None:
         """Snapshot the state the scan may change (only when no trajectory is active)."""
+        self.flush()
         self._armed = not self.motion.moving
         if self._armed:
             self._snap = (len(img.changes), [a.tobytes() for a in self._watched])
 
     def after_scan(self, img: Any) -> bool:
         """Whether the next scan period may coast (see the module docstring)."""
+        self._moving_slides = []
         if not self._armed or self.motion.moving or self.plant._dropped:
             return False
         n, before = self._snap
@@ -179,7 +202,27 @@ class Quiescence:
         return True
 
     def still(self) -> bool:
-        """Every dof at rest within tolerance; the spindle at a steady speed."""
+        """Every dof at rest within tolerance, but the spindles and the moving slides that
+        their twins step (see the module docstring)."""
+        self._moving_slides = []
+        if not self._still_but_twins():
+            return False
+        if not self.use_twins:
+            return True
+        # A door or clamp still, or moving clear of everything over the coming period.
+        d, qvel, qacc = self.d, self._qvel, self._qacc
+        moving = [tw for tw in self._slides
+                  if not (abs(float(qvel[tw.dof])) < self.vel_tol
+                          and abs(float(qacc[tw.dof])) < self.acc_tol)]
+        for tw in moving:
+            if not tw.clear_by(self.m, d, tw.travel(d, self.period_steps)):
+                return False
+        self._moving_slides = moving
+        return True
+
+    def _still_but_twins(self) -> bool:
+        """`still` for every dof but those of the twins' trees (the spindles always; the doors
+        and clamps when `use_twins`)."""
         # max |qvel| over all dofs but the spindle: with the spindle's entry set to 0 the maximum
         # is the same (|v| >= 0, NaN propagates as in np.max), without a fancy-indexed copy.
         v = np.abs(self._qvel, out=self._vbuf)
@@ -193,6 +236,9 @@ class Quiescence:
                 return False   # a spindle touches something: its twin would not know
             loose = [(dof, qadr, math.inf if tw is not None else tol)
                      for (dof, qadr, tol), tw in zip(self._spindles, self._twins)]
+            for tw in self._slides:   # judged by `still` once the rest is
+                v[tw.dof] = 0.0
+                loose.append((tw.dof, tw.qadr, math.inf))
         for part in self._held.values():
             if part is not None:
                 w0 = self._part_dof[part.body] + 3
@@ -256,17 +302,33 @@ class Quiescence:
         return bool(np.array_equal(held, q_sp))
 
     def coast(self, k: int) -> None:
-        """Advance the clock by k timesteps without physics; each spindle turns at its speed."""
+        """Advance the clock by k timesteps without physics; the twins' trees move on (at the
+        next `flush`), a spindle without one turns at its speed."""
         d, dt = self.d, self.dt
         t = float(d.time)
         for _ in range(k):
             t += dt            # the same additions mj_step makes
         d.time = t
-        twins = self._twins if self.use_twins else [None] * len(self._spindles)
-        for (dof, qadr, _), tw in zip(self._spindles, twins):
-            if tw is not None:
-                tw.step(d, k)   # MuJoCo steps the spindle alone (runs up, down or steady)
-            else:
+        if self.use_twins:
+            self._pending += k
+        for (dof, qadr, _), tw in zip(self._spindles, self._twins):
+            if tw is None or not self.use_twins:
                 d.qpos[qadr] += float(d.qvel[dof]) * dt * k
         self.skipped_s += k * dt
         self.skipped_steps += k
+
+    def flush(self) -> None:
+        """Step the twins' trees (each spindle, the doors and clamps moving) by the timesteps
+        coasted since the last flush: the loop calls it before anything reads the state (a scan,
+        a recorded frame, the physics resuming). One call of k steps is the same as k calls of
+        one: nothing but its own state and its constant controls drives a twin's tree."""
+        k = self._pending
+        if not k:
+            return
+        self._pending = 0
+        d = self.d
+        for tw in self._twins:
+            if tw is not None:
+                tw.step(d, k)   # MuJoCo steps the spindle alone (runs up, down or steady)
+        for tw in self._moving_slides:
+            tw.step(d, k)

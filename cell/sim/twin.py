@@ -51,8 +51,14 @@ class TreeTwin:
         self.body = body
         nest = "".join(f'<body name="b{i}">' for i in range(len(chain)))
         kind = _JOINT[int(m.jnt_type[jnt])]
-        xml = (f'<mujoco><worldbody>{nest}<body name="tree"><inertial pos="0 0 0" mass="1" '
-               f'diaginertia="1 1 1"/><joint name="j" type="{kind}"/></body>'
+        limit = ' limited="true" range="0 1"' if m.jnt_limited[jnt] else ""
+        grav = ' gravcomp="1"' if m.body_gravcomp[body] != 0.0 else ""   # sizes ngravcomp
+        g0, ng = int(m.body_geomadr[body]), int(m.body_geomnum[body])
+        self.geoms = np.arange(g0, g0 + ng)
+        # The body's geoms, for their poses only (no mass, no collisions).
+        shapes = '<geom type="sphere" size="0.01" mass="0" contype="0" conaffinity="0"/>' * ng
+        xml = (f'<mujoco><worldbody>{nest}<body name="tree"{grav}><inertial pos="0 0 0" mass="1" '
+               f'diaginertia="1 1 1"/><joint name="j" type="{kind}"{limit}/>{shapes}</body>'
                f'{"</body>" * len(chain)}</worldbody><actuator>'
                + "".join(f'<general name="a{i}" joint="j"/>' for i in range(len(acts)))
                + "</actuator><sensor>"
@@ -61,9 +67,16 @@ class TreeTwin:
         t = mujoco.MjModel.from_xml_string(xml)
         # Every number the dynamics use, copied bit for bit from the compiled cell model.
         for name in ("timestep", "integrator", "gravity", "wind", "magnetic", "density",
-                     "viscosity", "disableflags"):
+                     "viscosity", "disableflags", "solver", "iterations", "tolerance",
+                     "ls_iterations", "ls_tolerance", "noslip_iterations", "noslip_tolerance",
+                     "impratio", "cone", "o_margin", "o_solref", "o_solimp"):
             setattr(t.opt, name, getattr(m.opt, name))
+        # The cell's model is big enough for MuJoCo's sparse Jacobian; the twin's would not be.
+        t.opt.jacobian = (int(mujoco.mjtJacobian.mjJAC_SPARSE) if mujoco.mj_isSparse(m)
+                          else int(mujoco.mjtJacobian.mjJAC_DENSE))
         t.opt.enableflags = m.opt.enableflags & ~int(mujoco.mjtEnableBit.mjENBL_SLEEP)
+        # Its geoms (poses only) collide with nothing: skip the collision pipeline.
+        t.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
         for i, b in enumerate([*chain, body]):
             t.body_pos[i + 1], t.body_quat[i + 1] = m.body_pos[b], m.body_quat[b]
         tb = len(chain) + 1
@@ -75,7 +88,8 @@ class TreeTwin:
         for i, b in enumerate(chain):
             for name in ("body_sameframe", "body_simple"):
                 getattr(t, name)[i + 1] = getattr(m, name)[b]
-        for name in ("jnt_pos", "jnt_axis", "jnt_stiffness", "qpos_spring", "qpos0"):
+        for name in ("jnt_pos", "jnt_axis", "jnt_stiffness", "jnt_range", "jnt_limited",
+                     "jnt_margin", "jnt_solref", "jnt_solimp", "qpos_spring", "qpos0"):
             src = getattr(m, name)
             getattr(t, name)[0] = src[self.qadr] if name in ("qpos_spring", "qpos0") else src[jnt]
         for name in ("dof_armature", "dof_damping", "dof_frictionloss", "dof_M0", "dof_simplenum",
@@ -90,8 +104,37 @@ class TreeTwin:
                 getattr(t, name)[i] = getattr(m, name)[a]
         for k, s in enumerate(sensors):
             t.sensor_noise[k], t.sensor_cutoff[k] = m.sensor_noise[s], m.sensor_cutoff[s]
+        for name in ("geom_pos", "geom_quat", "geom_sameframe"):
+            getattr(t, name)[:] = getattr(m, name)[self.geoms]
+        self.slide = int(m.jnt_type[jnt]) == int(mujoco.mjtJoint.mjJNT_SLIDE)
+        self._tb = tb
         self.model = t
         self.data = mujoco.MjData(t)
+        self._scratch = mujoco.MjData(t)
+        self._ahead, self._ahead_from = 0, ()   # steps `travel` took ahead, and from what state
+        self._bound: tuple | None = None         # (the MjData, views into it) of `_views`
+        self._candidates = self._collision_candidates(m)
+
+    def _collision_candidates(self, m: mujoco.MjModel) -> tuple[np.ndarray, np.ndarray]:
+        """(tree geom, other geom) pairs MuJoCo would test for contact: compatible contype /
+        conaffinity, different bodies, the body pair not excluded."""
+        excluded = {int(x) for x in m.exclude_signature}
+        ours, others = [], []
+        for g in self.geoms:
+            if not (m.geom_contype[g] or m.geom_conaffinity[g]):
+                continue
+            for o in range(m.ngeom):
+                if int(m.geom_bodyid[o]) == self.body:
+                    continue
+                if not (m.geom_contype[g] & m.geom_conaffinity[o]
+                        or m.geom_contype[o] & m.geom_conaffinity[g]):
+                    continue
+                b1, b2 = sorted((self.body, int(m.geom_bodyid[o])))
+                if (b1 << 16) + b2 in excluded:
+                    continue
+                ours.append(int(g))
+                others.append(o)
+        return np.array(ours, dtype=int), np.array(others, dtype=int)
 
     @classmethod
     def of(cls, m: mujoco.MjModel, tree: int) -> "TreeTwin | None":
@@ -102,8 +145,7 @@ class TreeTwin:
         if int(m.tree_bodynum[tree]) != 1 or int(m.body_jntnum[body]) != 1:
             return None
         jnt = int(m.body_jntadr[body])
-        if int(m.jnt_type[jnt]) not in _JOINT or m.jnt_limited[jnt] or \
-                m.dof_frictionloss[m.jnt_dofadr[jnt]] != 0.0:
+        if int(m.jnt_type[jnt]) not in _JOINT or m.dof_frictionloss[m.jnt_dofadr[jnt]] != 0.0:
             return None
         chain, b = [], int(m.body_parentid[body])
         while b != 0:
@@ -125,6 +167,8 @@ class TreeTwin:
                 return None   # site or body transmissions: could reach this tree; not checked
             if on:
                 acts.append(a)
+        if acts and acts != list(range(acts[0], acts[0] + len(acts))):
+            return None   # `step` reads and writes them as one slice of ctrl
         for e in range(m.neq):
             if body in (int(m.eq_obj1id[e]), int(m.eq_obj2id[e])) or (
                     int(m.eq_type[e]) == int(mujoco.mjtEq.mjEQ_JOINT)
@@ -145,19 +189,89 @@ class TreeTwin:
 
     def step(self, d: mujoco.MjData, k: int) -> None:
         """Step the tree k timesteps from its state and controls in `d` and write back its
-        position, velocity, acceleration, actuator forces and joint sensors, as `mj_step` of the
-        whole cell leaves them (a sensor reads the state the last step started from)."""
-        t, td = self.model, self.data
-        td.time = d.time
-        td.qpos[0] = d.qpos[self.qadr]
-        td.qvel[0] = d.qvel[self.dof]
-        td.qacc_warmstart[0] = d.qacc_warmstart[self.dof]
-        td.ctrl[:] = d.ctrl[self.acts]
-        mujoco.mj_step(t, td, nstep=k)
-        d.qpos[self.qadr] = td.qpos[0]
-        d.qvel[self.dof] = td.qvel[0]
-        d.qacc[self.dof] = td.qacc[0]
-        d.qacc_warmstart[self.dof] = td.qacc_warmstart[0]
-        d.actuator_force[self.acts] = td.actuator_force
-        for adr, i in self.sensors:
-            d.sensordata[adr] = td.sensordata[i]
+        position, velocity, acceleration, actuator forces, joint sensors and poses, as `mj_step`
+        of the whole cell leaves them (sensors and poses are of the state the last step started
+        from). The k steps `travel` has just taken from this same state are not taken again."""
+        v = self._views(d)
+        if self._ahead and k == self._ahead and self._ahead_from == self._state(v):
+            td, self._scratch, self.data = self._scratch, self.data, self._scratch
+        else:
+            td = self.data
+            self._load(v, td)
+            mujoco.mj_step(self.model, td, nstep=k)
+        self._ahead = 0
+        (qpos, qvel, qacc, warm, _, force, sensors, xpos, xquat, xmat, xipos, ximat, gpos,
+         gmat) = v
+        qpos[0], qvel[0], qacc[0], warm[0] = td.qpos[0], td.qvel[0], td.qacc[0], \
+            td.qacc_warmstart[0]
+        force[:] = td.actuator_force
+        if sensors:
+            sd = td.sensordata
+            for view, i in sensors:
+                view[0] = sd[i]
+        tb = self._tb
+        xpos[:], xquat[:], xmat[:] = td.xpos[tb], td.xquat[tb], td.xmat[tb]
+        xipos[:], ximat[:] = td.xipos[tb], td.ximat[tb]
+        gpos[:], gmat[:] = td.geom_xpos, td.geom_xmat
+
+    def _views(self, d: mujoco.MjData) -> tuple:
+        """Views into `d` of what `step` reads and writes (each MjData attribute access costs
+        about a microsecond; the views, once, none)."""
+        if self._bound is not None and self._bound[0] is d:
+            return self._bound[1]
+        q, v, b = self.qadr, self.dof, self.body
+        a0, na = int(self.acts[0]) if self.acts.size else 0, int(self.acts.size)
+        if na and not np.array_equal(self.acts, np.arange(a0, a0 + na)):
+            raise ValueError("a twin's actuators must be consecutive in the model")
+        g0, ng = int(self.geoms[0]) if self.geoms.size else 0, int(self.geoms.size)
+        views = (d.qpos[q:q + 1], d.qvel[v:v + 1], d.qacc[v:v + 1], d.qacc_warmstart[v:v + 1],
+                 d.ctrl[a0:a0 + na], d.actuator_force[a0:a0 + na],
+                 [(d.sensordata[adr:adr + 1], i) for adr, i in self.sensors],
+                 d.xpos[b], d.xquat[b], d.xmat[b], d.xipos[b], d.ximat[b],
+                 d.geom_xpos[g0:g0 + ng], d.geom_xmat[g0:g0 + ng])
+        self._bound = (d, views)
+        return views
+
+    @staticmethod
+    def _state(v: tuple) -> tuple[float, ...]:
+        return (float(v[0][0]), float(v[1][0]), float(v[3][0]), *v[4].tolist())
+
+    @staticmethod
+    def _load(v: tuple, td: mujoco.MjData) -> None:
+        td.qpos[0], td.qvel[0], td.qacc_warmstart[0] = v[0][0], v[1][0], v[3][0]
+        td.ctrl[:] = v[4]
+
+    def travel(self, d: mujoco.MjData, n: int) -> float:
+        """The farthest the joint gets, over the next n steps from its state in `d`, from where
+        the poses in `d` put it (they are those the last step started from, one step of qvel
+        behind qpos, as mj_step leaves them): m for a slide, rad for a hinge. Those n steps are
+        kept for a `step` of n from the same state."""
+        td, v = self._scratch, self._views(d)
+        self._load(v, td)
+        q_now = float(v[0][0])
+        q_pose = q_now - float(v[1][0]) * self.model.opt.timestep
+        far = abs(q_now - q_pose)
+        tq = td.qpos
+        for _ in range(n):
+            mujoco.mj_step(self.model, td)
+            far = max(far, abs(float(tq[0]) - q_pose))
+        self._ahead, self._ahead_from = n, self._state(v)
+        return far
+
+    def clear_by(self, m: mujoco.MjModel, d: mujoco.MjData, reach: float) -> bool:
+        """Whether every geom MuJoCo would test against the tree's is farther from it than its
+        contact margin plus `reach` (m), as the poses in `d` stand. A slide moves every point of
+        the body by its joint travel, so a distance changes by at most the travel: no contact can
+        start while the travel stays below `reach`."""
+        ours, others = self._candidates
+        if ours.size == 0:
+            return True
+        margin = m.geom_margin[ours] + m.geom_margin[others]
+        # Bounding spheres first (numpy, every pair), then MuJoCo's distance for the near ones.
+        centre = np.linalg.norm(d.geom_xpos[ours] - d.geom_xpos[others], axis=1)
+        near = centre - m.geom_rbound[ours] - m.geom_rbound[others] <= reach + margin
+        for g, o, mg in zip(ours[near], others[near], margin[near]):
+            limit = float(reach + mg) + 1e-6
+            if mujoco.mj_geomDistance(m, d, int(g), int(o), limit + 1e-3, None) <= limit:
+                return False
+        return True
