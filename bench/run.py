@@ -295,7 +295,8 @@ def _picture(results: dict[str, Any], path: Path) -> None:
     ax.set_ylabel("wall s per simulated minute")
     ax.set_title(f"where the time goes ({'shift' if not results['extrapolated'] else 'slice'} of "
                  f"{results['slice_s']:g} s)")
-    ax.legend(fontsize=8, loc="upper left")
+    ax.set_ylim(0.0, 1.7 * max(bottom))   # room for the legend above the bars
+    ax.legend(fontsize=8, loc="upper left", ncol=2)
     _cost_panel(bx, results["parts_sweep"], "parts",
                 "parts in the system (belt queue, arrivals every 2 s)", "cost as the work grows",
                 log=True)
