@@ -177,7 +177,8 @@ def summary_rows(result: dict[str, Any]) -> list[dict[str, Any]]:
     out = []
     for values, rows in groups.items():
         agg: dict[str, Any] = {"set": dict(values), "seeds": [r["seed"] for r in rows]}
-        for k in ("cycle_time_s", "throughput_per_hour", "parts_completed", "analytic_cycle_time_s"):
+        for k in ("cycle_time_s", "throughput_per_hour", "parts_completed",
+                  "analytic_cycle_time_s"):
             xs = [x for x in (_figure(r, k) for r in rows) if x is not None]
             agg[k] = sum(xs) / len(xs) if xs else None
             agg[f"{k}_range"] = (min(xs), max(xs)) if xs else None
@@ -199,7 +200,8 @@ def format_table(result: dict[str, Any]) -> str:
         t.add_row(*(_text(r["set"][k]) for k in result["keys"]), str(r["seed"]),
                   str(r["parts_completed"]), str(r["parts_released"]), str(r["parts_scrapped"]),
                   _num(_figure(r, "cycle_time_s"), 2), _num(r["analytic_cycle_time_s"], 2),
-                  _num(r["throughput_per_hour"], 0), "-" if robot is None else f"{100 * robot:.0f} %")
+                  _num(r["throughput_per_hour"], 0),
+                  "-" if robot is None else f"{100 * robot:.0f} %")
     con = Console(width=160, record=True, file=open(os.devnull, "w"))
     con.print(t)
     return con.export_text()
@@ -242,8 +244,8 @@ def picture(result: dict[str, Any], path: Path) -> None:
         for r in rows:
             rest = tuple((k, v) for k, v in r["set"].items() if k != first)
             lines.setdefault(rest, []).append(r)
-        numeric = all(isinstance(r["set"][first], (int, float)) and not isinstance(r["set"][first], bool)
-                      for r in rows)
+        numeric = all(isinstance(r["set"][first], (int, float))
+                      and not isinstance(r["set"][first], bool) for r in rows)
         for rest, rs in lines.items():
             label = ", ".join(f"{k}={_text(v)}" for k, v in rest) or None
             xs = [r["set"][first] if numeric else _text(r["set"][first]) for r in rs]

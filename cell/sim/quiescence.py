@@ -16,19 +16,18 @@ Then the cell's MuJoCo model is not stepped for that period: the clock advances 
 additions of the timestep that `mj_step` makes, each spindle and each moving door or clamp is
 stepped alone by MuJoCo in its one-tree twin (cell.sim.twin: the same motion, joint sensors and
 poses as in the whole cell, to rounding), every other state stays as it is (sleeping parts stay
-bit-identical). The
-controllers still scan every period and the servo runs every path tick, so every timer, timeout,
-accumulator and scheduled event (machine cycle end, arrivals, scenario events, pallet swap, part
-machining time) is met at the same scan as without skipping: the first scan that changes
-anything ends the coast and the physics resumes from the held state. What is not reproduced is
-the sub-tolerance settling (below `vel_tol`) the skipped steps would have made.
+bit-identical). The controllers still scan every period and the servo runs every path tick, so
+every timer, timeout, accumulator and scheduled event (machine cycle end, arrivals, scenario
+events, pallet swap, part machining time) is met at the same scan as without skipping: the first
+scan that changes anything ends the coast and the physics resumes from the held state. What is
+not reproduced is the sub-tolerance settling (below `vel_tol`) the skipped steps would have made.
 
 The spindle. Its tree is one hinge with no contact, driven by a velocity servo, and nothing
 couples it to the rest of the cell, so the twin steps it through a run-up or run-down (about 2 s
-of every machining cycle, when the robot waits at the machine) exactly as the cell would: those
-periods coast too. Without a twin (`use_twins` False, or a spindle that is not such a tree) the
-spindle coasts only at a steady speed, held there: below the servo's
-force limit M w' = c (w_cmd - w), with M its inertia and c the servo gain plus joint damping, so
+of every machining cycle, when the robot waits at the machine) as the cell would, to rounding:
+those periods coast too. Without a twin (`use_twins` False, or a spindle that is not such a
+tree) the spindle coasts only at a steady speed, held there: below the servo's force limit
+M w' = c (w_cmd - w), with M its inertia and c the servo gain plus joint damping, so
 its speed approaches the command with time constant tau = M / c and the gap still to close is
 exactly |w'| tau. Coasting holds the speed where it is, at most that gap short of where physics
 would take it. Nothing observes the spindle but its speed switch, far above and below the gap, and
