@@ -110,19 +110,25 @@ def _dispatch(args: argparse.Namespace) -> int:
     raise AssertionError(args.command)
 
 
-def _check_run_flags(args: argparse.Namespace) -> None:
+def _check_run_values(parts: int | None, duration: float | None, seed: int | None) -> None:
     """--parts, --duration and --seed within the ranges of the scenario keys they override."""
     import dataclasses
 
     from cell.errors import ScenarioError
     from cell.scenario.schema import RunSpec
     meta = {f.name: f.metadata for f in dataclasses.fields(RunSpec)}
-    for flag, key, value in (("--parts", "parts", args.parts), ("--duration", "duration_s", args.duration),
-                             ("--seed", "seed", args.seed)):
+    for flag, key, value in (("--parts", "parts", parts), ("--duration", "duration_s", duration),
+                             ("--seed", "seed", seed)):
         lo, hi = meta[key]["lo"], meta[key]["hi"]
         if value is not None and not lo <= value <= hi:
             raise ScenarioError(f"{flag}: expected a value in [{lo}, {hi}] (it overrides run.{key}), "
                                 f"got {value}")
+
+
+def _check_run_flags(args: argparse.Namespace) -> None:
+    """`workcell run`'s flags: the run values and --rrd-rate."""
+    from cell.errors import ScenarioError
+    _check_run_values(args.parts, args.duration, args.seed)
     if not 1.0 <= args.rrd_rate <= 1000.0:
         raise ScenarioError(f"--rrd-rate: expected frames per second in [1, 1000], got {args.rrd_rate}")
 
@@ -153,8 +159,7 @@ def _run(args: argparse.Namespace) -> int:
 def _sweep(args: argparse.Namespace) -> int:
     from cell import sweep
     from cell.scenario import load
-    _check_run_flags(argparse.Namespace(parts=args.parts, duration=args.duration, seed=None,
-                                        rrd_rate=30.0))
+    _check_run_values(args.parts, args.duration, None)
     sets = [sweep.parse_set(a) for a in args.set]
     seeds = sweep.parse_seeds(args.seeds) if args.seeds else [load(args.scenario).run.seed]
     bar = None
