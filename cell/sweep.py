@@ -110,10 +110,15 @@ def check_points(scenario: str | None, points: list[Point]) -> None:
     """Load every point's scenario once, so a bad key or value stops the sweep before it runs."""
     seen = set()
     for p in points:
-        if p.values in seen:
+        if _key(p.values) in seen:
             continue
-        seen.add(p.values)
+        seen.add(_key(p.values))
         load(scenario, dict(p.values))
+
+
+def _key(values: Any) -> str:
+    """A hashable key of a point's values (they may hold lists, e.g. a position)."""
+    return json.dumps(list(values.items()) if isinstance(values, dict) else list(values))
 
 
 def run_point(scenario: str | None, point: Point, parts: int | None,
@@ -171,12 +176,12 @@ def _map(tasks: list[tuple], workers: int) -> Iterable[dict[str, Any]]:
 
 def summary_rows(result: dict[str, Any]) -> list[dict[str, Any]]:
     """One row per combination of values: the mean (and range) over the seeds of each figure."""
-    groups: dict[tuple, list[dict[str, Any]]] = {}
+    groups: dict[str, list[dict[str, Any]]] = {}
     for row in result["points"]:
-        groups.setdefault(tuple(row["set"].items()), []).append(row)
+        groups.setdefault(_key(row["set"]), []).append(row)
     out = []
-    for values, rows in groups.items():
-        agg: dict[str, Any] = {"set": dict(values), "seeds": [r["seed"] for r in rows]}
+    for rows in groups.values():
+        agg: dict[str, Any] = {"set": dict(rows[0]["set"]), "seeds": [r["seed"] for r in rows]}
         for k in ("cycle_time_s", "throughput_per_hour", "parts_completed",
                   "analytic_cycle_time_s"):
             xs = [x for x in (_figure(r, k) for r in rows) if x is not None]
@@ -240,13 +245,13 @@ def picture(result: dict[str, Any], path: Path) -> None:
             a.set_xlabel("seed")
     else:
         first = keys[0]
-        lines: dict[tuple, list[dict[str, Any]]] = {}
+        lines: dict[str, tuple[list, list[dict[str, Any]]]] = {}
         for r in rows:
-            rest = tuple((k, v) for k, v in r["set"].items() if k != first)
-            lines.setdefault(rest, []).append(r)
+            rest = [(k, v) for k, v in r["set"].items() if k != first]
+            lines.setdefault(_key(rest), (rest, []))[1].append(r)
         numeric = all(isinstance(r["set"][first], (int, float))
                       and not isinstance(r["set"][first], bool) for r in rows)
-        for rest, rs in lines.items():
+        for rest, rs in lines.values():
             label = ", ".join(f"{k}={_text(v)}" for k, v in rest) or None
             xs = [r["set"][first] if numeric else _text(r["set"][first]) for r in rs]
             for a, key in ((ax, "cycle_time_s"), (bx, "throughput_per_hour")):

@@ -152,3 +152,16 @@ def test_cli_writes_table_json_and_picture(tmp_path: Path, capsys) -> None:
         (0.2, 1), (0.2, 2), (0.3, 1), (0.3, 2)]
     assert all(r["sim_time_s"] == pytest.approx(5.0) for r in res["points"])
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_list_values_sweep_to_a_picture(tmp_path: Path) -> None:
+    """Values that are lists (a position) sweep like numbers: two pick positions along the belt,
+    each run, summed up and drawn."""
+    res = sweep.sweep("robot_centred", [("conveyor.pick_xyz", [[0.62, 0.0, 0.0], [0.64, 0.0, 0.0]])],
+                      [1], duration_s=2.0, workers=1)
+    assert [r["set"]["conveyor.pick_xyz"] for r in res["points"]] == [[0.62, 0.0, 0.0],
+                                                                      [0.64, 0.0, 0.0]]
+    assert len(sweep.summary_rows(res)) == 2
+    png = tmp_path / "xyz.png"
+    sweep.picture(res, png)
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
