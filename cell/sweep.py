@@ -23,7 +23,7 @@ import tomllib
 from pathlib import Path
 from typing import Any, Callable, Iterable
 
-from cell.errors import ScenarioError
+from cell.errors import CellError, ScenarioError
 from cell.scenario import load
 from cell.scenario.schema import RunSpec
 
@@ -138,7 +138,12 @@ def run_point(scenario: str | None, point: Point, parts: int | None,
 
 
 def _task(args: tuple[str | None, Point, int | None, float | None]) -> dict[str, Any]:
-    return run_point(*args)
+    point = args[1]
+    try:
+        return run_point(*args)
+    except CellError as exc:   # e.g. a station out of reach: say which point
+        raise type(exc)(f"sweep point {point.index} ({point.label()}, seed {point.seed}): "
+                        f"{exc}") from None
 
 
 def sweep(scenario: str | None, sets: list[tuple[str, list[Any]]], seeds: list[int], *,

@@ -165,3 +165,14 @@ def test_list_values_sweep_to_a_picture(tmp_path: Path) -> None:
     png = tmp_path / "xyz.png"
     sweep.picture(res, png)
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_a_point_out_of_reach_names_itself(capsys) -> None:
+    """A value the loader accepts but the robot cannot reach fails at that point's build: one
+    line naming the point, its value, the file and the key; exit 2."""
+    assert main(["sweep", "--set", "conveyor.pick_xyz=[0.62, 0, 0],[1.9, 0, 0]", "--duration",
+                 "1", "--workers", "2", "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert "sweep point 1 (conveyor.pick_xyz=[1.9, 0, 0], seed 1)" in err
+    assert "conveyor.pick_xyz" in err and "out of reach" in err
