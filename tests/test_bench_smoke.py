@@ -33,9 +33,12 @@ def test_bench_writes_every_figure(tmp_path: Path) -> None:
         assert r["sim_s"] >= 1.0 - 1e-9 and r["steps"] > 0
         assert set(r["split_s"]) == {"physics", "controllers", "signals", "recording", "loop"}
         assert r["replay"]["last_state_identical"] is True
-        assert r["loop_over_raw"] > 1.0   # the loop includes the raw steps
-        assert r["shift_wall_s"] > 0.0
+        # The loop's time over the raw steps' (both wall times, so no bound on the value here:
+        # on a loaded machine even the loop's own mj_step can time below the shadow's).
         rep = r["replay"]
+        assert r["loop_over_raw"] == rep["loop_over_raw"] == rep["loop_s"] / rep["raw_mj_step_s"]
+        assert rep["raw_mj_step_s"] > 0.0
+        assert r["shift_wall_s"] > 0.0
         # The ceilings: the replay's simulated time over its raw steps' time, and over the
         # steps taken at the cheapest 5 % of a step's raw cost.
         assert rep["physics_ceiling_rtf"] == rep["sim_s"] / rep["raw_mj_step_s"]
