@@ -44,11 +44,10 @@ def load(name: str | Path | None = None,
     --set` passes). The file is checked first, then the result, whose errors name the file
     "with --set" and the key.
     """
-    scenario = _load(name)
+    path, data = _read(name)
+    scenario = _validate(data, str(path), str(path))   # reads `data`, never changes it
     if not overrides:
         return scenario
-    path = resolve_path(name)
-    data = tomllib.loads(path.read_text())
     label = f"{path} with --set"
     for key, value in overrides.items():
         _override(data, key, value, label)
@@ -80,7 +79,8 @@ def _override(data: dict[str, Any], key: str, value: Any, file: str) -> None:
     node[parts[-1]] = value
 
 
-def _load(name: str | Path | None) -> Scenario:
+def _read(name: str | Path | None) -> tuple[Path, dict[str, Any]]:
+    """The scenario file's path and its TOML table."""
     path = resolve_path(name)
     try:
         data = tomllib.loads(path.read_text())
@@ -90,7 +90,7 @@ def _load(name: str | Path | None) -> Scenario:
         raise ScenarioError(f"{path}: not a text file (expected a TOML scenario)") from None
     except OSError as exc:
         raise ScenarioError(f"{path}: cannot read: {exc.strerror}") from None
-    return _validate(data, str(path), str(path))
+    return path, data
 
 
 def _validate(data: dict[str, Any], file: str, source: str) -> Scenario:

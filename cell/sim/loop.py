@@ -195,7 +195,7 @@ class Simulation:
             if coast:
                 quiet.coast(k)
             else:
-                if quiet is not None and quiet._pending:
+                if quiet is not None and quiet.pending:
                     quiet.flush()   # the twins' trees, to where the coast has taken them
                 step(m, d, nstep=k)
             phys += clock() - w1

@@ -103,20 +103,22 @@ class Quiescence:
         # Each spindle's one-tree twin (cell.sim.twin; None where it has none), and the geoms of
         # its body: a twinned spindle coasts through a run-up or run-down, stepped alone, while it
         # touches nothing.
-        self._twins: list[TreeTwin | None] = [TreeTwin.of(m, int(self._dof_tree_of(dof)))
-                                               for dof, _, _ in self._spindles]
+        def tree_of_act(act: int) -> int:
+            return int(m.dof_treeid[m.jnt_dofadr[m.actuator_trnid[act, 0]]])
+
+        self._twins: list[TreeTwin | None] = [TreeTwin.of(m, tree_of_act(mm.spindle_act))
+                                               for mm in c.machines]
         self._twin_geoms = np.zeros(m.ngeom, dtype=bool)
         for tw in self._twins:
             if tw is not None:
-                g0 = int(m.body_geomadr[tw.body])
-                self._twin_geoms[g0:g0 + int(m.body_geomnum[tw.body])] = True
+                self._twin_geoms[tw.geoms] = True
         # Each machine's door and clamp (slides): coasted while moving, stepped by their twins,
         # when clear of everything by more than their travel over the period (TreeTwin.clear_by).
-        slides = [TreeTwin.of(m, self._dof_tree_of(int(m.jnt_dofadr[m.actuator_trnid[act, 0]])))
+        slides = [TreeTwin.of(m, tree_of_act(act))
                   for mm in c.machines for act in (mm.door_act, mm.clamp_act)]
         self._slides = [tw for tw in slides if tw is not None and tw.slide]
         self._moving_slides: list[TreeTwin] = []   # those the coast steps (set by `still`)
-        self._pending = 0                           # steps coasted, not yet flushed to twins
+        self.pending = 0                            # steps coasted, not yet flushed to twins
         self.use_twins = any(tw is not None for tw in self._twins) or bool(self._slides)
         self._held = plant._held            # gripper -> Part held (or None), the plant's own dict
         self._part_dof = [int(x) for x in c.part_dof]
@@ -137,9 +139,6 @@ class Quiescence:
         self._snap: tuple[Any, ...] = ()
         self.skipped_s = 0.0       # simulated time coasted, s
         self.skipped_steps = 0     # physics steps not taken
-
-    def _dof_tree_of(self, dof: int) -> int:
-        return int(self.m.dof_treeid[dof])
 
     @property
     def _sp_dof(self) -> int:
@@ -309,7 +308,7 @@ class Quiescence:
             t += dt            # the same additions mj_step makes
         d.time = t
         if self.use_twins:
-            self._pending += k
+            self.pending += k
         for (dof, qadr, _), tw in zip(self._spindles, self._twins):
             if tw is None or not self.use_twins:
                 d.qpos[qadr] += float(d.qvel[dof]) * dt * k
@@ -321,10 +320,10 @@ class Quiescence:
         coasted since the last flush: the loop calls it before anything reads the state (a scan,
         a recorded frame, the physics resuming). One call of k steps is the same as k calls of
         one: nothing but its own state and its constant controls drives a twin's tree."""
-        k = self._pending
+        k = self.pending
         if not k:
             return
-        self._pending = 0
+        self.pending = 0
         d = self.d
         for tw in self._twins:
             if tw is not None:
