@@ -1,0 +1,5 @@
+"""Plant-side I/O blocks, one class per device type (cell.sim.blocks.base.DeviceIO).
+
+Each block owns its device's sensing and actuation in MjData and its signals, declared once as
+data (cell.io_decl); the plant runs every block's hooks in a fixed order once per PLC scan.
+"""
