@@ -19,14 +19,12 @@ from cell.build.assemble import (RAW_RGBA, park_position,
                                  part_half_extents)
 from cell.build.cellmap import CellMap
 from cell.scenario import Scenario
+from cell.sim.blocks.gripper import GripperIO
 from cell.sim.part_flow import FLOOR_Z_M, PartFlow
 from cell.sim.parts import FINISHED, IN_PROCESS, ArrivalSchedule, Ledger, Part
 from cell.sim.slot_eyes import SlotEyes
 
 GRAVITY_MPS2 = 9.81
-PAD_FORCE_MIN_N = 3.0          # grasp sensed: both pads pressed at least this hard
-CUP_FORCE_MIN_N = 1.0          # vacuum ok: the cup face pressed on the part
-FINGER_OPEN_TOL_M = 0.002      # gripper "open" switch: within 2 mm of the open limit
 LIMIT_TOL_M = 0.005            # door and clamp limit switches: within 5 mm of the end of travel
 PRESENCE_FRACTION = 0.5        # touch sensors: part present above half its weight
 SPINDLE_RUNNING_RAD_S = 50.0   # spindle running switch
@@ -71,12 +69,12 @@ class Plant(PartFlow):
         self.ledger = Ledger(len(cmap.part_bodies))
         self.arrivals = ArrivalSchedule(scenario.arrivals, scenario.run.seed)
         self._weight_n = scenario.part.mass_kg * GRAVITY_MPS2
-        self._tool_ramp = {name: 0.0 for name in cmap.tools}
-        self._tool_cmd = {name: False for name in cmap.tools}
-        self._held: dict[str, Part | None] = {name: None for name in cmap.tools}
+        # One I/O block per gripper (`gA`, and `gB` of a double gripper), in tool order.
+        self.grippers = {name: GripperIO(self.n.robot, tool, self.m, self.d, cmap.part_bodies,
+                                         cmap.part_geoms, scenario.gripper.close_time_s, self)
+                         for name, tool in cmap.tools.items()}
         self._swap_until: float | None = None
         self._belt_on = False
-        self.air_lost: set[str] = set()   # tools without air / vacuum (cell.sim.faults)
         self.belt_jammed = False          # belt surface stands although cv1.run is on
         self._dropped: dict[int, tuple[float, str]] = {}   # part id -> (time dropped, reason)
         self._eye_clear = -1.0
@@ -95,8 +93,8 @@ class Plant(PartFlow):
         for mc in c.machines:
             d.ctrl[mc.door_act] = mc.door_range[1]
             d.qpos[self.m.jnt_qposadr[self.m.actuator_trnid[mc.door_act, 0]]] = mc.door_range[1]
-        for tool in c.tools.values():
-            d.ctrl[tool.actuator] = tool.ctrl_open
+        for gripper in self.grippers.values():
+            gripper.reset()
         mujoco.mj_forward(m, d)
         self._eye_clear = float(d.sensordata[c.eye_adr])
         self._cache_views()
@@ -114,11 +112,7 @@ class Plant(PartFlow):
                         if np.array_equal(qadr, np.arange(qadr[0], qadr[0] + len(qadr))) else None)
         self._ctrl_view = (d.ctrl[int(act[0]):int(act[-1]) + 1]
                            if np.array_equal(act, np.arange(act[0], act[0] + len(act))) else None)
-        # Switch thresholds as Python floats: comparing against numpy scalars gives numpy bools,
-        # which the signal image converts one by one.
-        self._finger_open_at = {name: float(tool.ctrl_open) - FINGER_OPEN_TOL_M
-                                for name, tool in c.tools.items() if not tool.vacuum}
-        r, cv, pal = self.n.robot, self.n.conveyor, self.n.pallet
+        cv, pal = self.n.conveyor, self.n.pallet
         self._sig = {key: f"{dev}.{key.split('.', 1)[1]}" for key, dev in (
             ("cv.part_present", cv), ("cv.run", cv), ("pal.present", pal), ("pal.swap", pal))}
         # Every machine's signals by key (`_mc_sig[k]["spindle_running"]`).
@@ -130,14 +124,11 @@ class Plant(PartFlow):
         self._eye_blocked_at = EYE_BLOCKED_FRACTION * self._eye_clear
         self._present_n = PRESENCE_FRACTION * self._weight_n
         self._slot_eyes = SlotEyes(m, d, c.slot_sites)
-        self._tool_sig = [(name, tool, f"{r}.{name}.grasp_ok", f"{r}.{name}.open", f"{r}.{name}.close")
-                          for name, tool in c.tools.items()]
         self._input_sig = tuple(
             [self._sig["cv.part_present"]]
             + [sig[key] for sig in self._mc_sig for key in MACHINE_INPUTS]
             + [self._sig["pal.present"]]
-            + self._slot_sig + [sig for _, _, grasp, opened, _ in self._tool_sig
-                                for sig in (grasp, opened)])
+            + self._slot_sig)
         self._part_body_ids = [int(b) for b in c.part_bodies]   # pool index -> MuJoCo body
         ids = self._part_body_ids
         self._part_rows = (slice(ids[0], ids[-1] + 1)
@@ -180,7 +171,7 @@ class Plant(PartFlow):
 
     def declare(self, img) -> None:
         """Declare the plant's inputs and outputs in the signal image."""
-        r, cv, pal = self.n.robot, self.n.conveyor, self.n.pallet
+        cv, pal = self.n.conveyor, self.n.pallet
         machines = self.n.all_machines
         di = [(f"{cv}.part_present", "photo-eye at the pick position")]
         for mc in machines:
@@ -193,8 +184,6 @@ class Plant(PartFlow):
         di += [(f"{pal}.present", "a pallet is in place")]
         di += [(f"{pal}.slot{k}", f"part present in pallet slot {k}")
                for k in range(len(self.cmap.slot_sites))]
-        for tool in self.cmap.tools:
-            di += [(f"{r}.{tool}.grasp_ok", "grasp sensed"), (f"{r}.{tool}.open", "gripper open")]
         for name, doc in di:
             img.declare(name, "DI", False, doc)
         do = [(f"{cv}.run", False, "conveyor run")]
@@ -203,11 +192,12 @@ class Plant(PartFlow):
                    (f"{mc}.clamp_cmd", False, "clamp (1) / unclamp (0)"),
                    (f"{mc}.spindle_cmd", False, "spindle run")]
         do += [(f"{pal}.swap", False, "swap the full pallet")]
-        do += [(f"{r}.{tool}.close", False, "gripper close / vacuum on") for tool in self.cmap.tools]
         for name, initial, doc in do:
             img.declare(name, "DO", initial, doc)
         for mc in machines:
             img.declare(f"{mc}.lamp", "DO", 0, "status lamp: 0 off, 1 green, 2 amber, 3 red")
+        for gripper in self.grippers.values():
+            gripper.declare(img)
 
     # ------------------------------------------------------------------ scan
     def robot_q(self) -> np.ndarray:
@@ -239,13 +229,9 @@ class Plant(PartFlow):
                        s[touch_adr] > present, abs(s[vel_adr]) > SPINDLE_RUNNING_RAD_S)
         values.append(self._swap_until is None)
         values += self._slot_eyes.read()
-        for name, tool, _, _, _ in self._tool_sig:
-            values.append(self._held[name] is not None)
-            if tool.vacuum:
-                values.append(bool(ctrl[tool.actuator] <= tool.ctrl_open + 1e-9))
-            else:
-                values.append(s[tool.position_adr] >= self._finger_open_at[name])
         img.assign(self._input_sig, values)
+        for gripper in self.grippers.values():
+            gripper.read(img.t, img)
 
     def apply_outputs(self, t: float, img, scan_s: float) -> None:
         """Apply the output image to the actuators, belt, lamp, grasp welds and pallet."""
@@ -261,8 +247,8 @@ class Plant(PartFlow):
             if lamp != shown[i]:   # the colour is model data: write it when it changes
                 self.m.geom_rgba[lamp_geom] = LAMP_RGBA.get(lamp, LAMP_RGBA[0])
                 shown[i] = lamp
-        for name, _, _, _, close_sig in self._tool_sig:
-            self._drive_tool(t, name, bool(img[close_sig]), scan_s)
+        for gripper in self.grippers.values():
+            gripper.write(t, img, scan_s)
         if img[k["pal.swap"]] and self._swap_until is None and self._pallet_full():
             self._swap_until = t + self.sc.pallet.swap_time_s
             self.log(t, "INFO", "pallet_swap", f"{pal} full: swapping ({self.sc.pallet.swap_time_s:g} s)")
@@ -280,10 +266,7 @@ class Plant(PartFlow):
 
     def set_air(self, tool: str, ok: bool) -> None:
         """Air (or vacuum) of gripper `tool` on or lost; lost: no grip force (cell.sim.faults)."""
-        if ok:
-            self.air_lost.discard(tool)
-        else:
-            self.air_lost.add(tool)
+        self.grippers[tool].set_air(ok)
 
     def set_belt_jam(self, jammed: bool) -> None:
         """A jammed belt moves no part while `run` is on (cell.sim.faults)."""
@@ -304,33 +287,6 @@ class Plant(PartFlow):
                     v = self.d.qvel[dof:dof + 6]
                     v[v == 0.0] = -0.0   # same value, new bits: MuJoCo wakes the tree
 
-    def _drive_tool(self, t: float, name: str, close: bool, scan_s: float) -> None:
-        """Ramp the gripper command; weld a part once the grasp is sensed, release on open."""
-        tool = self.cmap.tools[name]
-        ramp_step = scan_s / max(self.sc.gripper.close_time_s, 1e-6)
-        x = self._tool_ramp[name]
-        grip = close and name not in self.air_lost   # air loss: no grip force, whatever the valve
-        x = min(1.0, x + ramp_step) if grip else 0.0   # opening is not ramped: a valve
-        self._tool_ramp[name] = x
-        self.ctrl[tool.actuator] = tool.ctrl_open + x * (tool.ctrl_closed - tool.ctrl_open)
-        if grip and self._held[name] is None:
-            part = self._sensed_part(tool)
-            if part is not None:
-                self._weld(tool, part)
-                self._held[name] = part
-                part.where = f"robot:{name}"
-                part.state = IN_PROCESS
-        elif not grip and self._held[name] is not None:
-            part = self._held[name]
-            self.d.eq_active[tool.welds[part.body]] = 0
-            self._held[name] = None
-            part.where = "released"
-            if close:   # lost, not released: physics drops it; it goes out as scrap
-                part.where = "dropped"
-                self._dropped[part.id] = (t, f"dropped in transfer: {self.n.robot}.{name} lost "
-                                             "its grip (air loss)")
-                self.log(t, "WARN", "part_dropped", f"part {part.id} lost by {self.n.robot}.{name}")
-
     def _settle_drops(self, t: float) -> None:
         """Scrap each dropped part once it has fallen `DROP_SETTLE_S` (or reached the floor)."""
         for pid, (t_drop, reason) in list(self._dropped.items()):
@@ -340,41 +296,24 @@ class Plant(PartFlow):
                 del self._dropped[pid]
                 self.scrap(t, part, reason)
 
-    def _sensed_part(self, tool) -> Part | None:
-        """The part touching the gripper's pads (all pads for fingers), if pressed hard enough."""
-        s = self.d.sensordata
-        limit = CUP_FORCE_MIN_N if tool.vacuum else PAD_FORCE_MIN_N
-        if any(s[a] < limit for a in tool.sensor_adr):
-            return None
-        touching = set()
-        part_of_geom = {int(g): i for i, g in enumerate(self.cmap.part_geoms)}
-        for k in range(self.d.ncon):
-            con = self.d.contact[k]
-            g1, g2 = int(con.geom1), int(con.geom2)
-            if g1 in tool.pad_geoms and g2 in part_of_geom:
-                touching.add(part_of_geom[g2])
-            elif g2 in tool.pad_geoms and g1 in part_of_geom:
-                touching.add(part_of_geom[g1])
-        for body in sorted(touching):
-            if body in self.ledger.by_body:
-                return self.ledger.by_body[body]
-        return None
+    # ------------------------------------------------------------------ grippers' accounts
+    def part_of_body(self, body: int) -> Part | None:
+        """The live part in pool body `body`, if any (cell.sim.blocks.gripper.PartAccounts)."""
+        return self.ledger.by_body.get(body)
 
-    def _weld(self, tool, part: Part) -> None:
-        """Activate the palm-part weld at the current relative pose (MUJOCO-NOTES pitfall)."""
-        m, d = self.m, self.d
-        eq = tool.welds[part.body]
-        palm, body = tool.palm_body, self.cmap.part_bodies[part.body]
-        R_palm = d.xmat[palm].reshape(3, 3)
-        rel_pos = R_palm.T @ (d.xpos[body] - d.xpos[palm])
-        q_inv = np.zeros(4)
-        mujoco.mju_negQuat(q_inv, d.xquat[palm])
-        rel_quat = np.zeros(4)
-        mujoco.mju_mulQuat(rel_quat, q_inv, d.xquat[body])
-        m.eq_data[eq, 0:3] = 0.0
-        m.eq_data[eq, 3:6] = rel_pos
-        m.eq_data[eq, 6:10] = rel_quat
-        m.eq_data[eq, 10] = 1.0
-        d.eq_active[eq] = 1
+    def picked(self, part: Part, holder: str) -> None:
+        """`part` held by gripper `holder`."""
+        part.where = f"robot:{holder}"
+        part.state = IN_PROCESS
+
+    def released(self, part: Part) -> None:
+        """`part` let go by its gripper's opening."""
+        part.where = "released"
+
+    def dropped(self, t: float, part: Part, holder: str, reason: str) -> None:
+        """`part` lost by gripper `holder` in transfer: it falls, then goes out as scrap."""
+        part.where = "dropped"
+        self._dropped[part.id] = (t, reason)
+        self.log(t, "WARN", "part_dropped", f"part {part.id} lost by {self.n.robot}.{holder}")
 
     # ------------------------------------------------------------------ parts

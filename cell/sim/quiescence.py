@@ -120,7 +120,7 @@ class Quiescence:
         self._moving_slides: list[TreeTwin] = []   # those the coast steps (set by `still`)
         self.pending = 0                            # steps coasted, not yet flushed to twins
         self.use_twins = any(tw is not None for tw in self._twins) or bool(self._slides)
-        self._held = plant._held            # gripper -> Part held (or None), the plant's own dict
+        self._grippers = tuple(plant.grippers.values())   # their `held` Part (or None)
         self._part_dof = [int(x) for x in c.part_dof]
         self._dof_tree = np.asarray(m.dof_treeid)
         self._belt = int(c.belt_geom)
@@ -237,7 +237,8 @@ class Quiescence:
             for tw in self._slides:   # judged by `still` once the rest is
                 v[tw.dof] = 0.0
                 loose.append((tw.dof, tw.qadr, math.inf))
-        for part in self._held.values():
+        for gripper in self._grippers:
+            part = gripper.held
             if part is not None:
                 w0 = self._part_dof[part.body] + 3
                 if float(_max(v[w0:w0 + 3])) < HELD_SPIN_TOL_RAD_S:
