@@ -6,7 +6,8 @@ when, over the scan just run,
 - the scan changed nothing: no signal changed (the image's change log did not grow), and the plant
   wrote no state (qpos, qvel, ctrl, equality activations and belt surface velocity are
   bit-identical before and after the scan: no release, park, weld, belt or actuator command);
-- no dropped part is falling;
+- no dropped part is falling, and no vacuum cup is building up its vacuum towards its switch
+  (cell.sim.blocks.gripper: time, not motion, decides when that grasp is made);
 - every degree of freedom is still: |qvel| below `vel_tol` (rad/s or m/s) and |qacc| below
   `acc_tol`, except the spindles (one per machining centre), which may run up, down or steady
   while they touch nothing, each machine's door and clamp, which may move while clear of
@@ -179,6 +180,8 @@ class Quiescence:
             return False
         n, before = self._snap
         if len(img.changes) != n or not self._unchanged(before):
+            return False
+        if not all(g.still() for g in self._grippers):   # a cup's vacuum building up
             return False
         return self.still()
 

@@ -23,6 +23,17 @@
     </default>
   </default>
 
+  <custom>
+    <!-- The vacuum circuit, read by the plant (cell.sim.blocks.grip_hold) and quoted in README.md:
+         working vacuum of the single-stage ejector, Pa (F = dp A = the adhesion gain below);
+         time constant of the first-order build-up dp(t) = dp_full (1 - exp(-t / tau)) once the
+         cup seals, s (tau = V dp_full / (p_atm S0): 20 cm3 of cup and hose, 6 l/min suction);
+         the vacuum switch's set point as a fraction of dp_full (grasp_ok above it). -->
+    <numeric name="vacuum_full_pa" data="60000"/>
+    <numeric name="vacuum_tau_s" data="0.12"/>
+    <numeric name="vacuum_switch_fraction" data="0.8"/>
+  </custom>
+
   <worldbody>
     <body name="gripper">
       <!-- mass: ejector body 0.35 kg + adapter 0.10 kg + tube 0.03 kg, cup 0.02 kg = 0.50 kg -->
