@@ -212,10 +212,8 @@ def test_image_has_each_machines_signals(two) -> None:
         for key, initial in (("door_cmd", True), ("clamp_cmd", False), ("spindle_cmd", False),
                              ("lamp", 0)):
             assert img.kind(f"{mc}.{key}") == "DO" and img[f"{mc}.{key}"] == initial
-    sig = list(plant._input_sig)
-    assert sig[1:14] == [f"{mc}.{k}" for mc in ("mc1", "mc2")
-                         for k in ("door_open", "door_closed", "clamp_open", "clamp_closed",
-                                   "part_present", "spindle_running")] + ["pal1.present"]
+    # One block per device in composition order: the conveyor, each machine, the pallet.
+    assert [b.name for b in plant.blocks] == ["cv1", "mc1", "mc2", "pal1"]
 
 
 def test_plant_reads_and_drives_each_machine(two) -> None:

@@ -30,7 +30,7 @@ def cell():
 
 def _rays(plant) -> list[bool]:
     """Every slot's beam cast directly with mj_ray."""
-    m, d, eyes = plant.m, plant.d, plant._slot_eyes
+    m, d, eyes = plant.m, plant.d, plant.pallet.eyes
     up, geom = np.array([0.0, 0.0, 1.0]), np.zeros(1, dtype=np.int32)
     out = []
     for site, board in zip(eyes.sites, eyes._board):
@@ -51,7 +51,7 @@ def test_slot_eyes_equal_mj_ray(on_slots: tuple[int, ...], lift_m: float) -> Non
         d.qpos[adr:adr + 3] = d.site_xpos[cmap.slot_sites[k]] + (0.0, 0.0, plant.half[2] + lift_m)
         d.qpos[adr + 3:adr + 7] = (1, 0, 0, 0)
     mujoco.mj_forward(m, d)
-    seen = plant._slot_eyes.read()
+    seen = plant.pallet.eyes.read()
     assert seen == _rays(plant)
     expected = [k in on_slots and lift_m == 0.0 for k in range(len(cmap.slot_sites))]
     assert seen == expected

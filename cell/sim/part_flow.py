@@ -39,12 +39,11 @@ class PartFlow:
         if self._dropped:
             self._settle_drops(t)
         self._locate(t, img, scan_s)
-        if self._swap_until is not None and t >= self._swap_until:
+        if self.pallet.swap_done(t):
             for part in self._on_pallet():
                 part.where = "out"
                 self._park(part.body)
                 self.ledger.retire(part)
-            self._swap_until = None
             self.log(t, "INFO", "pallet_swap", f"{self.n.pallet} empty pallet in place")
 
     def _arrivals(self, t: float) -> None:

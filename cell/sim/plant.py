@@ -4,8 +4,9 @@ Once per PLC scan the plant samples sensors into digital and analogue inputs (`r
 applies the output image to actuators, the belt and the grasp welds (`apply_outputs`); between
 scans MuJoCo steps. The plant also keeps the cell's accounting of parts (released, where, machined,
 finished, scrapped), which a real cell's MES would keep: it reads positions, the controllers never.
-Every machining centre has the same I/O under its own name (`mc1.door_open`, `mc2.door_open`),
-read and written by one loop over the machines in scenario order.
+The devices' own I/O lives in their blocks (cell.sim.blocks: the conveyor, every machining centre
+under its own name, the pallet), run in composition order; the plant holds MjData, the grippers'
+grasp welds and the part accounting between them.
 """
 
 from __future__ import annotations
@@ -19,26 +20,21 @@ from cell.build.assemble import (RAW_RGBA, park_position,
                                  part_half_extents)
 from cell.build.cellmap import CellMap
 from cell.scenario import Scenario
+from cell.sim.blocks.base import DeviceIO, SensorFrame
+from cell.sim.blocks.conveyor import ConveyorIO
+from cell.sim.blocks.machine import LAMP_RGBA, SPINDLE_RUNNING_RAD_S, MachineIO
+from cell.sim.blocks.pallet import PalletIO
+from cell.io_decl import gripper_signals
 from cell.sim.part_flow import FLOOR_Z_M, PartFlow
 from cell.sim.parts import FINISHED, IN_PROCESS, ArrivalSchedule, Ledger, Part
-from cell.sim.slot_eyes import SlotEyes
+
+__all__ = ["LAMP_RGBA", "SPINDLE_RUNNING_RAD_S", "Names", "Plant"]
 
 GRAVITY_MPS2 = 9.81
 PAD_FORCE_MIN_N = 3.0          # grasp sensed: both pads pressed at least this hard
 CUP_FORCE_MIN_N = 1.0          # vacuum ok: the cup face pressed on the part
 FINGER_OPEN_TOL_M = 0.002      # gripper "open" switch: within 2 mm of the open limit
-LIMIT_TOL_M = 0.005            # door and clamp limit switches: within 5 mm of the end of travel
-PRESENCE_FRACTION = 0.5        # touch sensors: part present above half its weight
-SPINDLE_RUNNING_RAD_S = 50.0   # spindle running switch
-EYE_BLOCKED_FRACTION = 0.8     # photo-eye: beam shorter than 80 % of its clear length
 DROP_SETTLE_S = 1.0            # a part dropped in transfer falls this long, then goes out as scrap
-# A machine's signals, `<machine>.<key>`: its inputs in the order of the image's change records,
-# then its outputs.
-MACHINE_INPUTS = ("door_open", "door_closed", "clamp_open", "clamp_closed", "part_present",
-                  "spindle_running")
-MACHINE_SIGNALS = MACHINE_INPUTS + ("door_cmd", "clamp_cmd", "spindle_cmd", "lamp")
-LAMP_RGBA = {0: (0.2, 0.2, 0.2, 1), 1: (0.1, 0.85, 0.1, 1), 2: (1.0, 0.65, 0.0, 1),
-             3: (0.9, 0.1, 0.1, 1)}
 
 
 @dataclass
@@ -74,13 +70,22 @@ class Plant(PartFlow):
         self._tool_ramp = {name: 0.0 for name in cmap.tools}
         self._tool_cmd = {name: False for name in cmap.tools}
         self._held: dict[str, Part | None] = {name: None for name in cmap.tools}
-        self._swap_until: float | None = None
-        self._belt_on = False
         self.air_lost: set[str] = set()   # tools without air / vacuum (cell.sim.faults)
-        self.belt_jammed = False          # belt surface stands although cv1.run is on
         self._dropped: dict[int, tuple[float, str]] = {}   # part id -> (time dropped, reason)
-        self._eye_clear = -1.0
         self._last_release_body: int | None = None
+        self.frame = SensorFrame()
+        m, d = self.m, self.d
+        self.conveyor = ConveyorIO(
+            scenario.conveyor.name, m, d, self.frame, belt_geom=int(cmap.belt_geom),
+            eye_adr=int(cmap.eye_adr), speed_mps=scenario.conveyor.speed_mps,
+            parts_on_belt=lambda: [p.body for p in self._live() if p.where == "conveyor"],
+            part_dof=lambda body: int(cmap.part_dof[body]))
+        self.machines = [MachineIO(mm, m, d, self.frame, self._weight_n) for mm in cmap.machines]
+        self.pallet = PalletIO(scenario.pallet.name, m, d, cmap.slot_sites,
+                               swap_time_s=scenario.pallet.swap_time_s, full=self._pallet_full,
+                               log=lambda *a: self.log(*a))
+        # Every device block in composition order: the order they read, write and report in.
+        self.blocks: list[DeviceIO] = [self.conveyor, *self.machines, self.pallet]
         self.reset()
 
     # ------------------------------------------------------------------ set-up
@@ -92,13 +97,13 @@ class Plant(PartFlow):
         d.ctrl[c.robot_act] = self.home_q
         for i in range(len(c.part_bodies)):
             self._park(i)
-        for mc in c.machines:
-            d.ctrl[mc.door_act] = mc.door_range[1]
-            d.qpos[self.m.jnt_qposadr[self.m.actuator_trnid[mc.door_act, 0]]] = mc.door_range[1]
+        for mc in self.machines:
+            mc.open_door()
         for tool in c.tools.values():
             d.ctrl[tool.actuator] = tool.ctrl_open
         mujoco.mj_forward(m, d)
-        self._eye_clear = float(d.sensordata[c.eye_adr])
+        self.conveyor.calibrate()
+        self.pallet.swap_until = None
         self._cache_views()
 
     def _cache_views(self) -> None:
@@ -118,26 +123,12 @@ class Plant(PartFlow):
         # which the signal image converts one by one.
         self._finger_open_at = {name: float(tool.ctrl_open) - FINGER_OPEN_TOL_M
                                 for name, tool in c.tools.items() if not tool.vacuum}
-        r, cv, pal = self.n.robot, self.n.conveyor, self.n.pallet
-        self._sig = {key: f"{dev}.{key.split('.', 1)[1]}" for key, dev in (
-            ("cv.part_present", cv), ("cv.run", cv), ("pal.present", pal), ("pal.swap", pal))}
-        # Every machine's signals by key (`_mc_sig[k]["spindle_running"]`).
-        self._mc_sig = [{key: f"{mm.name}.{key}" for key in MACHINE_SIGNALS} for mm in c.machines]
-        self._mc_in, self._mc_out = self._machine_io()
-        self._lamp_shown: list[int | None] = [None] * len(c.machines)   # per machine, as drawn
+        r = self.n.robot
         self._fixtures = self._fixture_accounts()
-        self._slot_sig = [f"{pal}.slot{k}" for k in range(len(c.slot_sites))]
-        self._eye_blocked_at = EYE_BLOCKED_FRACTION * self._eye_clear
-        self._present_n = PRESENCE_FRACTION * self._weight_n
-        self._slot_eyes = SlotEyes(m, d, c.slot_sites)
         self._tool_sig = [(name, tool, f"{r}.{name}.grasp_ok", f"{r}.{name}.open", f"{r}.{name}.close")
                           for name, tool in c.tools.items()]
-        self._input_sig = tuple(
-            [self._sig["cv.part_present"]]
-            + [sig[key] for sig in self._mc_sig for key in MACHINE_INPUTS]
-            + [self._sig["pal.present"]]
-            + self._slot_sig + [sig for _, _, grasp, opened, _ in self._tool_sig
-                                for sig in (grasp, opened)])
+        self._tool_inputs = tuple(sig for _, _, grasp, opened, _ in self._tool_sig
+                                  for sig in (grasp, opened))
         self._part_body_ids = [int(b) for b in c.part_bodies]   # pool index -> MuJoCo body
         ids = self._part_body_ids
         self._part_rows = (slice(ids[0], ids[-1] + 1)
@@ -147,22 +138,6 @@ class Plant(PartFlow):
         sites = [mm.fixture_site for mm in c.machines] + np.asarray(c.slot_sites).tolist()
         self._sites_static = all(m.body_weldid[m.site_bodyid[int(i)]] == 0 for i in sites)
         self._site_cache = self._site_positions()
-
-    def _machine_io(self) -> tuple[tuple[tuple, ...], tuple[tuple, ...]]:
-        """Per machine, in machine order: what `read_inputs` and `apply_outputs` use, as Python
-        numbers (switch thresholds as floats) and signal names."""
-        m, c = self.m, self.cmap
-        ins, outs = [], []
-        for mm, sig in zip(c.machines, self._mc_sig):
-            ins.append((mm.door_pos_adr, mm.clamp_pos_adr, mm.fixture_touch_adr,
-                        mm.spindle_vel_adr, float(mm.door_range[1]) - LIMIT_TOL_M,
-                        float(mm.door_range[0]) + LIMIT_TOL_M,
-                        float(mm.clamp_range[0]) + LIMIT_TOL_M,
-                        int(m.jnt_dofadr[m.actuator_trnid[mm.clamp_act, 0]]), mm.clamp_act))
-            outs.append((mm.door_act, mm.door_range, mm.clamp_act, mm.clamp_range, mm.spindle_act,
-                         float(m.actuator_ctrlrange[mm.spindle_act, 1]), mm.lamp_geom,
-                         sig["door_cmd"], sig["clamp_cmd"], sig["spindle_cmd"], sig["lamp"]))
-        return tuple(ins), tuple(outs)
 
     def _site_positions(self) -> tuple[list[tuple[float, float, float]], list[tuple[float, float]]]:
         """The (x, y, z) of every machine's fixture, in machine order, and the slots' (x, y), m."""
@@ -179,35 +154,13 @@ class Plant(PartFlow):
         self.m.geom_rgba[self.cmap.part_geoms[i]] = RAW_RGBA
 
     def declare(self, img) -> None:
-        """Declare the plant's inputs and outputs in the signal image."""
-        r, cv, pal = self.n.robot, self.n.conveyor, self.n.pallet
-        machines = self.n.all_machines
-        di = [(f"{cv}.part_present", "photo-eye at the pick position")]
-        for mc in machines:
-            di += [(f"{mc}.door_open", "door open limit switch"),
-                   (f"{mc}.door_closed", "door closed limit switch"),
-                   (f"{mc}.clamp_closed", "fixture clamp closed switch"),
-                   (f"{mc}.clamp_open", "fixture clamp open switch"),
-                   (f"{mc}.part_present", "part-present switch in the fixture"),
-                   (f"{mc}.spindle_running", "spindle speed switch")]
-        di += [(f"{pal}.present", "a pallet is in place")]
-        di += [(f"{pal}.slot{k}", f"part present in pallet slot {k}")
-               for k in range(len(self.cmap.slot_sites))]
+        """Declare the plant's inputs and outputs in the signal image: every block's, then the
+        grippers'."""
+        for block in self.blocks:
+            block.declare(img)
         for tool in self.cmap.tools:
-            di += [(f"{r}.{tool}.grasp_ok", "grasp sensed"), (f"{r}.{tool}.open", "gripper open")]
-        for name, doc in di:
-            img.declare(name, "DI", False, doc)
-        do = [(f"{cv}.run", False, "conveyor run")]
-        for mc in machines:
-            do += [(f"{mc}.door_cmd", True, "door open (1) / close (0)"),
-                   (f"{mc}.clamp_cmd", False, "clamp (1) / unclamp (0)"),
-                   (f"{mc}.spindle_cmd", False, "spindle run")]
-        do += [(f"{pal}.swap", False, "swap the full pallet")]
-        do += [(f"{r}.{tool}.close", False, "gripper close / vacuum on") for tool in self.cmap.tools]
-        for name, initial, doc in do:
-            img.declare(name, "DO", initial, doc)
-        for mc in machines:
-            img.declare(f"{mc}.lamp", "DO", 0, "status lamp: 0 off, 1 green, 2 amber, 3 red")
+            for sig in gripper_signals(self.n.robot, tool):
+                img.declare(sig.name, sig.kind, sig.initial, sig.doc)
 
     # ------------------------------------------------------------------ scan
     def robot_q(self) -> np.ndarray:
@@ -224,48 +177,27 @@ class Plant(PartFlow):
             self.d.ctrl[self.cmap.robot_act] = q_sp
 
     def read_inputs(self, img) -> None:
-        """Sample every sensor into the input image."""
-        s, c, qvel, ctrl = self.sensordata.tolist(), self.cmap, self.qvel, self.ctrl
-        eye, present = s[c.eye_adr], self._present_n
-        # In the order of `_input_sig` (the order of the image's change records).
-        values = [0.0 <= eye < self._eye_blocked_at if self._eye_clear > 0 else eye >= 0.0]
-        for door_adr, clamp_adr, touch_adr, vel_adr, open_at, closed_at, clamp_open_at, dof, act \
-                in self._mc_in:
-            door, clamp = s[door_adr], s[clamp_adr]
-            # The clamp switch: the jaw has travelled to the part (or its closed end), stopped.
-            clamped = (float(ctrl[act]) > clamp_open_at and clamp > clamp_open_at
-                       and abs(float(qvel[dof])) < 1e-3)
-            values += (door >= open_at, door <= closed_at, clamp <= clamp_open_at, clamped,
-                       s[touch_adr] > present, abs(s[vel_adr]) > SPINDLE_RUNNING_RAD_S)
-        values.append(self._swap_until is None)
-        values += self._slot_eyes.read()
+        """Sample every sensor into the input image: the blocks', then the grippers'."""
+        frame = self.frame
+        frame.values = s = self.sensordata.tolist()
+        t = img.t
+        for block in self.blocks:
+            block.read(t, img)
+        ctrl, values = self.ctrl, []
         for name, tool, _, _, _ in self._tool_sig:
             values.append(self._held[name] is not None)
             if tool.vacuum:
                 values.append(bool(ctrl[tool.actuator] <= tool.ctrl_open + 1e-9))
             else:
                 values.append(s[tool.position_adr] >= self._finger_open_at[name])
-        img.assign(self._input_sig, values)
+        img.assign(self._tool_inputs, values)
 
     def apply_outputs(self, t: float, img, scan_s: float) -> None:
-        """Apply the output image to the actuators, belt, lamp, grasp welds and pallet."""
-        ctrl, k, shown = self.ctrl, self._sig, self._lamp_shown
-        pal = self.n.pallet
-        self._set_belt(bool(img[k["cv.run"]]))
-        for i, (door, door_range, clamp, clamp_range, spindle, spindle_hi, lamp_geom, door_sig,
-                clamp_sig, spindle_sig, lamp_sig) in enumerate(self._mc_out):
-            ctrl[door] = door_range[1] if img[door_sig] else door_range[0]
-            ctrl[clamp] = clamp_range[1] if img[clamp_sig] else clamp_range[0]
-            ctrl[spindle] = spindle_hi if img[spindle_sig] else 0.0
-            lamp = int(img[lamp_sig])
-            if lamp != shown[i]:   # the colour is model data: write it when it changes
-                self.m.geom_rgba[lamp_geom] = LAMP_RGBA.get(lamp, LAMP_RGBA[0])
-                shown[i] = lamp
+        """Apply the output image to the blocks' actuators, then the grippers and grasp welds."""
+        for block in self.blocks:
+            block.write(t, img, scan_s)
         for name, _, _, _, close_sig in self._tool_sig:
             self._drive_tool(t, name, bool(img[close_sig]), scan_s)
-        if img[k["pal.swap"]] and self._swap_until is None and self._pallet_full():
-            self._swap_until = t + self.sc.pallet.swap_time_s
-            self.log(t, "INFO", "pallet_swap", f"{pal} full: swapping ({self.sc.pallet.swap_time_s:g} s)")
 
     def _pallet_full(self) -> bool:
         return len(self._on_pallet()) >= len(self.cmap.slot_sites)
@@ -287,22 +219,7 @@ class Plant(PartFlow):
 
     def set_belt_jam(self, jammed: bool) -> None:
         """A jammed belt moves no part while `run` is on (cell.sim.faults)."""
-        self.belt_jammed = jammed
-
-    def _set_belt(self, run: bool) -> None:
-        run = run and not self.belt_jammed
-        if run == self._belt_on:
-            return
-        self._belt_on = run
-        c = self.cmap
-        speed = self.sc.conveyor.speed_mps if run else 0.0
-        self.m.geom_surfacevel[c.belt_geom, :3] = (speed, 0.0, 0.0)
-        if run:   # a sleeping part is not driven by a restarted belt: wake those on the belt
-            for part in self._live():
-                if part.where == "conveyor":
-                    dof = c.part_dof[part.body]
-                    v = self.d.qvel[dof:dof + 6]
-                    v[v == 0.0] = -0.0   # same value, new bits: MuJoCo wakes the tree
+        self.conveyor.jammed = jammed
 
     def _drive_tool(self, t: float, name: str, close: bool, scan_s: float) -> None:
         """Ramp the gripper command; weld a part once the grasp is sensed, release on open."""

@@ -15,6 +15,20 @@ from cell.io_decl import SignalDecl
 from cell.signals import SignalImage
 
 
+class SensorFrame:
+    """MuJoCo's sensor readings of one scan as Python floats, read once for every block.
+
+    The plant fills `values` (one `sensordata.tolist()`) before any block reads; a block indexes
+    it by the sensor addresses it resolved at build time (a list index costs far less than an
+    MjData access, and comparing Python floats gives Python bools the image takes as they are).
+    """
+
+    __slots__ = ("values",)
+
+    def __init__(self) -> None:
+        self.values: list[float] = []
+
+
 class DeviceIO:
     """Base of every device block: `name` is the instance (`cv1`, `mc2`, `r1.gA`)."""
 
