@@ -35,6 +35,7 @@ MACHINE_INPUTS: tuple[tuple[str, str], ...] = (
     ("clamp_open", "fixture clamp open switch"),
     ("part_present", "part-present switch in the fixture"),
     ("spindle_running", "spindle speed switch"),
+    ("fault", "machine fault input (NC alarm contact)"),
 )
 MACHINE_OUTPUTS: tuple[tuple[str, Value, str], ...] = (
     ("door_cmd", True, "door open (1) / close (0)"),
@@ -45,7 +46,7 @@ MACHINE_OUTPUTS: tuple[tuple[str, Value, str], ...] = (
 
 
 def machine_signals(mc: str) -> tuple[SignalDecl, ...]:
-    """A machining centre: door, fixture clamp, part-present switch, spindle, status lamp."""
+    """A machining centre: door, fixture clamp, part-present switch, spindle, NC alarm, lamp."""
     return (tuple(SignalDecl(f"{mc}.{key}", "DI", False, doc) for key, doc in MACHINE_INPUTS)
             + tuple(SignalDecl(f"{mc}.{key}", "DO", initial, doc)
                     for key, initial, doc in MACHINE_OUTPUTS))

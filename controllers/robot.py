@@ -23,6 +23,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from cell.errors import ScenarioError
+from cell.io_decl import robot_signals
 from cell.kinematics.dh import DHRobot
 from cell.trajectory import DEFAULT_RAMP_PER_S, PathTimeScaler, validate_rate
 from controllers.robot_jobs import Job, check_point, check_program
@@ -138,22 +139,9 @@ class RobotController:
 
     # --------------------------------------------------------------------------- signals
     def signal_declarations(self) -> list[tuple[str, str, object, str]]:
-        """(name, kind, initial, doc) of every signal the controller reads or writes."""
-        p = self.name
-        decl: list[tuple[str, str, object, str]] = [
-            (f"{p}.job", "DO", "", "robot job selected by the cell controller"),
-            (f"{p}.start", "DO", False, "rising edge starts the selected job"),
-            (f"{p}.speed_override", "AO", 1.0, "path speed fraction 0..1 (safety controller)"),
-            (f"{p}.reduced_speed", "DO", False, "limit the TCP speed to 0.25 m/s (ISO 10218-1)"),
-            (f"{p}.stop", "DO", False, "controlled stop, category 2: decelerate and hold"),
-            (f"{p}.busy", "DI", False, "a job is running"),
-            (f"{p}.done", "DI", False, "the last job finished (until the next start)"),
-            (f"{p}.fault", "DI", False, "the robot stopped on a fault"),
-            (f"{p}.fault_reason", "INT", "", "why the robot faulted"),
-            (f"{p}.at_home", "DI", False, "measured joints at the home point"),
-        ]
-        decl += [(f"{p}.in_zone.{z}", "DI", False, f"robot inside zone {z}") for z in self.zones]
-        return decl
+        """(name, kind, initial, doc) of every signal the controller reads or writes: the robot's
+        job interface as declared once for the device type (cell.io_decl.robot_signals)."""
+        return [tuple(sig) for sig in robot_signals(self.name, tuple(self.zones))]
 
     def signals(self) -> tuple[str, ...]:
         """Names of every signal the controller reads or writes (checked against the image)."""

@@ -16,6 +16,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from cell.io_decl import (conveyor_signals, gripper_signals, machine_signals, pallet_signals,
+                          robot_signals)
 from cell.signals import SignalImage
 from controllers.cell_controller import CellConfig
 from controllers.sequences import required_jobs
@@ -99,29 +101,20 @@ class FakePlant:
 
     # --- signals -----------------------------------------------------------------------------
     def declare(self, img: SignalImage) -> None:
-        """Declare every plant and robot-interface signal of the contract."""
+        """Declare every plant and robot-interface signal from the device types' declarations
+        (cell.io_decl, the same the real plant's blocks use), then write the fake's starting
+        state into its inputs (door and clamp open, pallet in place, grippers open)."""
         c = self.cfg
         r, m, cv, pal = c.robot, c.machine, c.conveyor, c.pallet
-        for n, k, v in [
-            (f"{r}.job", "AO", ""), (f"{r}.start", "DO", False), (f"{r}.busy", "DI", False),
-            (f"{r}.done", "DI", False), (f"{r}.fault", "DI", False), (f"{r}.at_home", "DI", False),
-            (f"{r}.stop", "DO", False), (f"{r}.fault_reason", "INT", ""),
-            (f"{r}.in_zone.{m}", "DI", False),
-            (f"{cv}.part_present", "DI", False), (f"{cv}.run", "DO", False),
-            (f"{m}.door_open", "DI", True), (f"{m}.door_closed", "DI", False),
-            (f"{m}.clamp_closed", "DI", False), (f"{m}.clamp_open", "DI", True),
-            (f"{m}.part_present", "DI", False), (f"{m}.spindle_running", "DI", False),
-            (f"{m}.door_cmd", "DO", True), (f"{m}.clamp_cmd", "DO", False),
-            (f"{m}.spindle_cmd", "DO", False), (f"{m}.lamp", "DO", 0),
-            (f"{pal}.present", "DI", True), (f"{pal}.swap", "DO", False),
-        ]:
-            img.declare(n, k, v)
-        for k in range(c.n_slots):
-            img.declare(f"{pal}.slot{k}", "DI", False)
+        decls = (robot_signals(r, (m,)) + conveyor_signals(cv) + machine_signals(m)
+                 + pallet_signals(pal, c.n_slots))
         for g in c.grippers:
-            img.declare(f"{r}.{g}.close", "DO", False)
-            img.declare(f"{r}.{g}.grasp_ok", "DI", False)
-            img.declare(f"{r}.{g}.open", "DI", True)
+            decls += gripper_signals(r, g)
+        for sig in decls:
+            img.declare(sig.name, sig.kind, sig.initial, sig.doc)
+        for name in (f"{m}.door_open", f"{m}.clamp_open", f"{pal}.present",
+                     *(f"{r}.{g}.open" for g in c.grippers)):
+            img[name] = True
 
     # --- physics -----------------------------------------------------------------------------
     def step(self, t: float, img: SignalImage) -> None:
