@@ -1,7 +1,9 @@
-"""The layering of DESIGN.md, checked by parsing imports: logic never imports the plant.
+"""The layering of the design, checked by parsing imports: logic never imports the plant.
 
-`controllers/` imports neither `mujoco` nor the simulation modules of `cell/` (`cell.sim`,
-`cell.layout`, `cell.recording`); `cell/kinematics` and `cell/trajectory` import no controllers.
+`controllers/` imports neither `mujoco` nor the plant's modules of `cell/` (`cell.sim`,
+`cell.build`, `cell.recording`), directly or through anything it imports; `cell/sim` imports no
+`controllers`, transitively too (composition is cell.compose's alone); `cell/kinematics` and
+`cell/trajectory` import no controllers.
 """
 
 from __future__ import annotations
@@ -12,7 +14,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-FORBIDDEN_IN_CONTROLLERS = ("mujoco", "cell.sim", "cell.layout", "cell.recording")
+FORBIDDEN_IN_CONTROLLERS = ("mujoco", "cell.sim", "cell.build", "cell.recording")
 
 
 def _imports(path: Path, package: str = "") -> set[str]:
@@ -65,3 +67,59 @@ def test_the_check_sees_a_forbidden_import(tmp_path: Path) -> None:
     assert _hits(_imports(bad, "cell.scenario"), FORBIDDEN_IN_CONTROLLERS) == [
         "cell.recording", "cell.recording.rec", "cell.sim.plant", "cell.sim.plant.Plant",
         "mujoco"]
+
+
+def _module_file(name: str) -> Path | None:
+    """The project file of dotted module `name` (a package's __init__.py), or None."""
+    base = ROOT.joinpath(*name.split("."))
+    for path in (base.with_suffix(".py"), base / "__init__.py"):
+        if path.is_file():
+            return path
+    return None
+
+
+def _module_name(path: Path) -> str:
+    rel = path.relative_to(ROOT).with_suffix("")
+    parts = rel.parts[:-1] if rel.name == "__init__" else rel.parts
+    return ".".join(parts)
+
+
+def _closure(start: Path) -> set[str]:
+    """Every module `start` imports, transitively through the project's own modules (importing
+    `a.b.c` runs `a` and `a.b` too), with external modules named as imported."""
+    seen: set[str] = set()
+    todo = [start]
+    done: set[Path] = set()
+    while todo:
+        path = todo.pop()
+        if path in done:
+            continue
+        done.add(path)
+        pkg = _module_name(path) if path.name == "__init__.py" else _package(path)
+        for name in _imports(path, pkg):
+            parts = name.split(".")
+            for k in range(1, len(parts) + 1):
+                prefix = ".".join(parts[:k])
+                f = _module_file(prefix)
+                if f is not None:
+                    seen.add(prefix)
+                    todo.append(f)
+                elif k == 1:
+                    seen.add(name)
+    return seen
+
+
+@pytest.mark.parametrize("path", _files("controllers"), ids=lambda p: p.name)
+def test_controllers_reach_no_plant_module_transitively(path: Path) -> None:
+    assert _hits(_closure(path), FORBIDDEN_IN_CONTROLLERS) == []
+
+
+@pytest.mark.parametrize("path", _files("cell/sim"), ids=lambda p: p.name)
+def test_the_plant_reaches_no_controllers_transitively(path: Path) -> None:
+    assert _hits(_closure(path), ("controllers",)) == []
+
+
+def test_the_transitive_check_sees_an_import_two_steps_away() -> None:
+    """cell.compose imports the controllers through cell.compose.cell: the closure finds them."""
+    assert "controllers.robot" in _closure(ROOT / "cell" / "compose" / "__init__.py")
+    assert "mujoco" in _closure(ROOT / "cell" / "compose" / "__init__.py")

@@ -21,7 +21,7 @@ from cell.build.cellmap import compile_cell
 from cell.build.frames import yaw_quat
 from cell.build.program import build_program
 from cell.errors import ScenarioError
-from cell.runner import _watch
+from cell.compose.cell import _watch
 from cell.scenario import load
 from cell.scenario.events import EventSpec
 from cell.signals import SignalImage

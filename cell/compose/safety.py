@@ -1,6 +1,6 @@
 """Compose the safety half of a cell from its scenario: controller, devices' IO, drives, check.
 
-`build_safety` is what cell.runner.build_cell calls: it returns None for a scenario without
+`build_safety` is what cell.compose.cell.build_cell calls: it returns None for a scenario without
 `[safety] enabled = true` (after checking it has no safety events), or a `CellSafety` with the
 safety controller (to scan first), the plant-side IO block, the robot's servo through its drives,
 and the verdict of the load-time ISO 13855 check of the light curtain.
