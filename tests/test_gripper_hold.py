@@ -21,7 +21,7 @@ import pytest
 from cell.build.assemble import WELD_SOLREF
 from cell.build.cellmap import ToolMap
 from cell.signals import SignalImage
-from cell.sim.blocks.grip_hold import VACUUM_KEYS, GripRating, grip_force_w
+from cell.sim.blocks.grip_hold import VACUUM_KEYS, GripRating, grip_force_w, grip_rows_force_w
 from cell.sim.blocks.gripper import OVERLOAD_REASON, GripperIO
 from cell.sim.parts import Part
 
@@ -156,8 +156,9 @@ def test_the_vacuum_switch_closes_after_the_build_up_to_its_set_point() -> None:
 
 @pytest.mark.parametrize("gripper", sorted(RIGS))
 def test_the_grip_force_is_mujocos_constraint_force_on_the_part(gripper: str) -> None:
-    """In the air the gripper alone holds the part: its force on it is m (a - g), with a from
-    MuJoCo's own dynamics; hanging still the load is the part's weight."""
+    """In the air the gripper alone holds the part: its force on it (MuJoCo's qfrc_constraint,
+    and the same from the weld's and pad contacts' efc rows) is m (a - g), with a from MuJoCo's
+    own dynamics; hanging still the load is the part's weight."""
     rig = Rig(gripper, 0.5)
     rig.hold(0.6)
     assert rig.block.held is rig.accounts.part
@@ -169,8 +170,10 @@ def test_the_grip_force_is_mujocos_constraint_force_on_the_part(gripper: str) ->
             return   # still on the table: the table carries part of it
         m, d = rig.m, rig.d
         mujoco.mj_forward(m, d)   # constraint forces and accelerations of one and the same state
-        force = grip_force_w(m, d, int(rig.tool.welds[0]), rig.part_dof, m.geom("part").id,
-                             rig.block._pad_mask)
+        args = (m, d, int(rig.tool.welds[0]), rig.part_dof, m.geom("part").id,
+                rig.block._pad_mask)
+        force = grip_force_w(*args)
+        np.testing.assert_allclose(grip_rows_force_w(*args), force, atol=1e-6 * mass * G)
         mujoco.mj_rnePostConstraint(m, d)
         acc = np.zeros(6)
         mujoco.mj_objectAcceleration(m, d, mujoco.mjtObj.mjOBJ_BODY, rig.part_body, acc, 0)

@@ -11,8 +11,11 @@ The rating comes from the gripper's model file, nowhere else:
 
 The load is MuJoCo's own: the constraint forces (`efc_force`) of the weld's rows and of the
 contacts between the gripper's pad (or cup) geoms and the part, mapped onto the part's free joint
-by MuJoCo's constraint Jacobian (`mj_mulJacTVec`), plus the cup's adhesion force on the part
-(`qfrc_actuator`): the world force F the gripper exerts on the part. What of it the grip must
+by MuJoCo's constraint Jacobian, plus the cup's adhesion force on the part (`qfrc_actuator`): the
+world force F the gripper exerts on the part. While nothing but the gripper touches the part (in
+transfer) that is MuJoCo's `qfrc_constraint = J^T efc_force` on the part's free joint, read as it
+is; otherwise the weld's rows (`efc_type` equality, `efc_id` the weld) and the pad contacts' rows
+are picked out and mapped by `mj_mulJacTVec`. What of it the grip must
 hold by friction or suction:
 - fingers: the component in the pads' plane, |F - (F.y) y| (y: the finger travel, tcp y);
   along y the coupled fingers hold the part by form;
@@ -94,11 +97,13 @@ class GripRating:
 
     def load_n(self, force_w: np.ndarray, tcp_xmat: np.ndarray) -> float:
         """What of the gripper's force on the part (world, N) friction or suction must hold,
-        to be compared with `capacity_n` (module docstring); `tcp_xmat` the tcp's 3x3 frame."""
-        R = tcp_xmat.reshape(3, 3)
-        axis = R[:, 2] if self.vacuum else R[:, 1]
-        along = float(force_w @ axis)
-        shear = math.sqrt(max(float(force_w @ force_w) - along * along, 0.0))
+        to be compared with `capacity_n` (module docstring); `tcp_xmat` the tcp's 3x3 frame
+        (row-major, as MuJoCo's `site_xmat`)."""
+        fx, fy, fz = force_w.tolist()
+        r = tcp_xmat.tolist()
+        k = 2 if self.vacuum else 1          # the cup axis (tcp z) or the finger travel (tcp y)
+        along = fx * r[k] + fy * r[3 + k] + fz * r[6 + k]
+        shear = math.sqrt(max(fx * fx + fy * fy + fz * fz - along * along, 0.0))
         if self.vacuum:
             return shear / self.friction - along   # along < 0: the cup pulls the part
         return shear
@@ -110,6 +115,18 @@ def grip_force_w(m: mujoco.MjModel, d: mujoco.MjData, weld_eq: int, part_dof: in
     weld `weld_eq` and of the contacts between pad geoms (`pad_mask[geom]`) and `part_geom`,
     through the constraint Jacobian onto the part's free joint (first dof `part_dof`), plus the
     actuator force on it (a cup's adhesion)."""
+    ncon = d.ncon
+    if ncon:
+        for a, b in d.contact.geom[:ncon].tolist():
+            if (a == part_geom and not pad_mask[b]) or (b == part_geom and not pad_mask[a]):
+                return grip_rows_force_w(m, d, weld_eq, part_dof, part_geom, pad_mask)
+    lin = slice(part_dof, part_dof + 3)
+    return d.qfrc_constraint[lin] + d.qfrc_actuator[lin]
+
+
+def grip_rows_force_w(m: mujoco.MjModel, d: mujoco.MjData, weld_eq: int, part_dof: int,
+                      part_geom: int, pad_mask: np.ndarray) -> np.ndarray:
+    """`grip_force_w` from the gripper's own constraint rows, whatever else touches the part."""
     n = d.nefc
     force = d.qfrc_actuator[part_dof:part_dof + 3].copy()
     if n == 0:
