@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from controllers.sequences import machine_job
+from controllers.sequences import MACHINE_JOBS, machine_job
 
 # Nominal element times, s (models/machining_centre/README.md "Measured",
 # models/gripper_parallel/README.md).
@@ -52,15 +52,20 @@ def machine_element_s(machining_time_s: float) -> float:
     return 2 * DOOR_TRAVEL_S + machining_time_s + SPINDLE_RUNDOWN_S
 
 
-def cycle_jobs(double: bool, machines: tuple[str, ...] = ()) -> tuple[str, ...]:
+def _named(jobs: tuple[str, ...], machine: str) -> list[str]:
+    """`jobs` with the machine jobs named for `machine` (`load` -> `load.mc1`)."""
+    return [machine_job(j, machine) if j in MACHINE_JOBS else j for j in jobs]
+
+
+def cycle_jobs(double: bool, machines: tuple[str, ...] = ("mc1",)) -> tuple[str, ...]:
     """The robot jobs of one steady cycle, in order; with several `machines`, of one round (a
     visit to each machine in turn)."""
     if len(machines) > 1:
         return tuple(j for m in machines for j in _visit_jobs(m, len(machines), double)[0])
-    return DOUBLE_CYCLE_JOBS if double else SINGLE_CYCLE_JOBS
+    return tuple(_named(DOUBLE_CYCLE_JOBS if double else SINGLE_CYCLE_JOBS, machines[0]))
 
 
-def cycle_start_q(rc: Any, double: bool, machines: tuple[str, ...] = ()) -> np.ndarray:
+def cycle_start_q(rc: Any, double: bool, machines: tuple[str, ...] = ("mc1",)) -> np.ndarray:
     """Joint vector at which a steady cycle's (or round's) first job starts (where the last one
     ends)."""
     jobs = cycle_jobs(double, machines)
@@ -77,17 +82,19 @@ def analytic_cycle(cell: Any) -> tuple[float, dict[str, float]]:
     machine = machine_element_s(sc.machine.machining_time_s)
     clamp = 2 * CLAMP_TRAVEL_S
     double = sc.gripper.kind == "double"
-    q0 = cycle_start_q(rc, double)
+    mc = sc.machine.name
+    q0 = cycle_start_q(rc, double, (mc,))
     if double:
-        swap = sum(rc.plan_sequence(list(DOUBLE_SWAP_JOBS), q0))
-        q_out = end_of_jobs(rc, list(DOUBLE_SWAP_JOBS), q0)
-        outside = sum(rc.plan_sequence(list(DOUBLE_OUTSIDE_JOBS), q_out))
+        swap_jobs = _named(DOUBLE_SWAP_JOBS, mc)
+        swap = sum(rc.plan_sequence(swap_jobs, q0))
+        q_out = end_of_jobs(rc, swap_jobs, q0)
+        outside = sum(rc.plan_sequence(_named(DOUBLE_OUTSIDE_JOBS, mc), q_out))
         grip = close + GRIPPER_OPEN_S          # close B on the finished part, open A in the fixture
         outside_grip = close + GRIPPER_OPEN_S  # close A on the raw part, open B on the pallet
         total = swap + grip + clamp + max(machine, outside + outside_grip)
         return total, {"robot_swap_s": swap, "robot_outside_s": outside,
                        "gripper_s": grip + outside_grip, "clamp_s": clamp, "machine_s": machine}
-    robot = sum(rc.plan_sequence(list(SINGLE_SERIES_JOBS), q0))
+    robot = sum(rc.plan_sequence(_named(SINGLE_SERIES_JOBS, mc), q0))
     grip = 2 * close + 2 * GRIPPER_OPEN_S
     total = robot + grip + machine + clamp
     return total, {"robot_motion_s": robot, "gripper_s": grip, "clamp_s": clamp,

@@ -254,8 +254,6 @@ class CellController:
             return lambda img: self.jobs.start(img, name)
 
         def m_job(base: str) -> Callable[[SignalImage], None]:   # the target machine's job
-            if n == 1:
-                return job(base)
             return lambda img: self.jobs.start(img, machine_job(base, c.all_machines[self.target], n))
 
         def write(name: str, value: bool) -> Callable[[SignalImage], None]:

@@ -35,9 +35,10 @@ _HOME_AND_PICK_JOBS: tuple[str, ...] = ("home", "pick", "pick_retract")
 MACHINE_JOBS: tuple[str, ...] = ("wait_machine", "load", "load_retract", "unload", "unload_retract")
 
 
-def machine_job(base: str, machine: str, n_machines: int) -> str:
-    """`base` for the only machine of a cell, `base.<machine>` when there are several."""
-    return base if n_machines == 1 else f"{base}.{machine}"
+def machine_job(base: str, machine: str, n_machines: int = 1) -> str:
+    """`base.<machine>`: one naming rule for a cell with one machining centre or several
+    (`load.mc1`, `mc_fixture.mc2`); `n_machines` is kept for callers that pass it."""
+    return f"{base}.{machine}"
 
 
 def required_jobs(variant: str, n_slots: int, machines: tuple[str, ...] = ("mc1",)) -> tuple[str, ...]:

@@ -205,6 +205,8 @@ class FakePlant:
                 self._violate(t, f"job {job} started while busy")
             if job not in self.jobs:
                 self._violate(t, f"unknown job {job}")
+            # The fake has one machine: its jobs (`load.mc1`) are tracked by their base name.
+            job = job.removesuffix(f".{self.cfg.machine}")
             for g, grip in self.grippers.items():
                 if t < grip.moving_until:
                     self._violate(t, f"robot moves while gripper {g} actuates")

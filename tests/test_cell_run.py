@@ -183,9 +183,9 @@ def _hidden_robot_time(run: Run) -> float:
     gripper actions in it (close A at the conveyor, open B on the pallet). Averaged over the
     slots of the steady cycles measured (parts 1..3 go to slots 1..3)."""
     rc, sc = run.cell.robot, run.cell.scenario
-    q_door = run.cell.program.points["mc_approach@gA"]
+    q_door = run.cell.program.points["mc_approach.mc1@gA"]
     motion = [sum(rc.plan_sequence([f"place.{k}", f"place_retract.{k}", "pick", "pick_retract",
-                                    "wait_machine"], q_door)) for k in range(1, DOUBLE_PARTS)]
+                                    "wait_machine.mc1"], q_door)) for k in range(1, DOUBLE_PARTS)]
     open_s = 0.10   # fingers to the open limit, models/gripper_parallel/README.md
     return float(np.mean(motion)) + sc.gripper.close_time_s + open_s
 

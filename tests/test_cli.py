@@ -159,8 +159,8 @@ def test_sequence_prints_the_state_tables_and_the_robot_jobs(
     for tr in table.transitions:   # every transition row: its state first, its target last
         assert any(r and r[0] == tr.source and r[-1] == tr.target for r in rows), tr
     jobs = re.findall(r"^\s+job (\S+)\s+(\d+\.\d+)$", out, re.MULTILINE)
-    expected = {"pick", "pick_retract", "load", "load_retract", "wait_machine", "unload",
-                "unload_retract", "place.0", "place_retract.0"}
+    expected = {"pick", "pick_retract", "load.mc1", "load_retract.mc1", "wait_machine.mc1", "unload.mc1",
+                "unload_retract.mc1", "place.0", "place_retract.0"}
     assert {name for name, _ in jobs} == expected
     total = float(re.search(r"robot motion in one cycle: (\d+\.\d+) s", out).group(1))
     assert total == pytest.approx(sum(float(s) for _, s in jobs), abs=0.01)

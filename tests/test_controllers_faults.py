@@ -104,7 +104,7 @@ def test_a_grasp_missed_every_retry_alarms_and_waits_for_reset(with_reset_button
 # (variant, state in which the part is lost, gripper, the retract the recovery runs first)
 DROPS = [
     ("single", "pick_retracting", "gA", None),
-    ("single", "loading", "gA", "load_retract"),
+    ("single", "loading", "gA", "load_retract.mc1"),
     ("single", "unload_retracting", "gA", None),
     ("single", "placing", "gA", "place_retract.0"),
     ("double", "to_machine", "gA", None),
@@ -162,7 +162,7 @@ def test_a_machine_fault_makes_the_cell_wait_then_continue(when: str) -> None:
     assert t_on <= t_raise <= t_on + TOL_S
     # the robot may finish what it was doing, but starts nothing that needs the machine
     started = [v for t, n, v in h.image.changes if n == "r1.job" and t > t_on + 3.0]
-    assert all(v not in ("load", "unload") for v in started)
+    assert all(v not in ("load.mc1", "unload.mc1") for v in started)
     assert h.cell.jobs.jobs_started - jobs_before <= 3
     assert h.run_until(lambda x: not x.cell.faults.alarms.active("machine_fault"), t_on + hold + 1)
     (_, on), (t_clear, off) = _alarm_times(h, "machine_fault")

@@ -80,7 +80,7 @@ def test_describe_prints_every_transition_as_a_row(variant: str) -> None:
 def test_required_jobs_names(variant: str, n: int) -> None:
     jobs = required_jobs(variant, n)
     assert len(jobs) == len(set(jobs)) == 8 + 2 * n
-    assert {"home", "pick", "wait_machine", "place.0", f"place_retract.{n - 1}"} <= set(jobs)
+    assert {"home", "pick", "wait_machine.mc1", "place.0", f"place_retract.{n - 1}"} <= set(jobs)
 
 
 def _machine_image() -> tuple[MachineController, SignalImage]:

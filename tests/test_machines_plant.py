@@ -194,12 +194,14 @@ def test_three_machines_compile_and_are_reached(tmp_path: Path) -> None:
     assert {f"unload.{mc}" for mc in ("mc1", "mc2", "mc3")} <= set(program.jobs)
 
 
-def test_one_machine_as_a_list_keeps_the_plain_names(tmp_path: Path) -> None:
+def test_one_machine_as_a_list_takes_the_names_of_several(tmp_path: Path) -> None:
+    """One naming rule for one machine or several: `load.mc1`, `mc_fixture.mc1`."""
     scenario = _load(tmp_path, HEAD + MC1)
     cmap = compile_cell(scenario)
     program = build_program(scenario, cmap)
-    assert set(MACHINE_JOBS) <= set(program.jobs) and "mc_fixture" in program.points
-    assert not any(j.endswith(".mc1") for j in program.jobs)
+    assert {f"{j}.mc1" for j in MACHINE_JOBS} <= set(program.jobs)
+    assert "mc_fixture.mc1" in program.points
+    assert not set(MACHINE_JOBS) & set(program.jobs)
 
 
 def test_image_has_each_machines_signals(two) -> None:
@@ -266,12 +268,12 @@ def test_a_part_on_mc2s_fixture_is_machined_by_mc2(two) -> None:
     assert part.machined and part.where == "fixture:mc2"
 
 
-def test_one_machine_keeps_where_fixture() -> None:
+def test_one_machine_names_its_fixture_like_several() -> None:
     scenario = load("robot_centred")
     plant, img = _plant(scenario, compile_cell(scenario))
     part = _seat_part(plant, "mc1")
     plant.update_parts(0.0, img, SCAN_S)
-    assert part.where == "fixture"
+    assert part.where == "fixture:mc1"
 
 
 def test_contact_watch_groups_every_machine(two) -> None:

@@ -4,6 +4,10 @@ tests/regression/reference.json.gz holds, per scenario, the events, part counts,
 the whole signal log of a capped run (tests/regression/record.py) made with the code as it was
 before the plant was split into device blocks. The cell must reproduce it: the same signal
 changes at the same times, the same events, the same counts and cycle times.
+
+One change is by design: a cell with one machining centre names its machine jobs as a cell with
+several does (`load` became `load.mc1`), so the reference's job names are renamed before the
+comparison (`_renamed`); nothing else is.
 """
 
 from __future__ import annotations
@@ -24,6 +28,16 @@ from record import record  # noqa: E402
 with gzip.open(HERE / "reference.json.gz", "rt") as _f:
     REFERENCE: dict = json.load(_f)
 
+# The machine jobs that took their machine's name in one-machine cells.
+MACHINE_JOBS = ("wait_machine", "load", "load_retract", "unload", "unload_retract")
+
+
+def _renamed(ref: dict) -> dict:
+    """The reference run with one-machine job names as they are now (`load` -> `load.mc1`)."""
+    changes = [[t, n, f"{v}.mc1" if n == "r1.job" and v in MACHINE_JOBS else v]
+               for t, n, v in ref["changes"]]
+    return {**ref, "changes": changes}
+
 
 def _same_number(a, b) -> bool:
     if isinstance(a, float) or isinstance(b, float):
@@ -34,7 +48,7 @@ def _same_number(a, b) -> bool:
 @pytest.fixture(scope="module", params=sorted(REFERENCE))
 def pair(request):
     name = request.param
-    return name, REFERENCE[name], json.loads(json.dumps(record(name)))
+    return name, _renamed(REFERENCE[name]), json.loads(json.dumps(record(name)))
 
 
 def test_same_counts_and_cycle_times(pair):

@@ -137,7 +137,7 @@ def test_the_twin_moves_the_door_as_the_cell_does() -> None:
 def _arm_in_the_doorway(cell) -> None:
     """The robot put (and held) at the fixture, its arm through the open door."""
     m, d = cell.plant.m, cell.plant.d
-    q = cell.robot.planner.joint_target("mc_fixture@gA", "gA", cell.plant.robot_q())
+    q = cell.robot.planner.joint_target("mc_fixture.mc1@gA", "gA", cell.plant.robot_q())
     adr = cell.cmap.robot_qpos
     d.qpos[adr] = q
     d.qvel[:] = 0.0

@@ -2,8 +2,8 @@
 
 A mixin of `cell.sim.plant.Plant` (it uses the plant's MjData, cell map, ledger and log): the
 accounting a real cell's MES keeps, from part positions the plant reads, never the controllers.
-A part on a machine's fixture is `where == "fixture"` in a cell with one machining centre and
-`"fixture:<machine>"` in a cell with several; it is machined while that machine's spindle runs
+A part on a machine's fixture is `where == "fixture:<machine>"` (one naming rule for one machining
+centre or several); it is machined while that machine's spindle runs
 with its clamp closed, for that machine's `machining_time_s`.
 """
 
@@ -28,10 +28,8 @@ class PartFlow:
     def _fixture_accounts(self) -> list[tuple[str, str, str, float]]:
         """Per machine: the `where` of a part on its fixture, its spindle-running and
         clamp-closed signals and its machining time, s."""
-        machines = self.sc.all_machines
-        several = len(machines) > 1
-        return [(f"fixture:{mc.name}" if several else "fixture", f"{mc.name}.spindle_running",
-                 f"{mc.name}.clamp_closed", float(mc.machining_time_s)) for mc in machines]
+        return [(f"fixture:{mc.name}", f"{mc.name}.spindle_running",
+                 f"{mc.name}.clamp_closed", float(mc.machining_time_s)) for mc in self.sc.all_machines]
 
     def update_parts(self, t: float, img, scan_s: float) -> None:
         """Arrivals, machining, where each part is, completions, drops, pallet swap."""
