@@ -1,4 +1,4 @@
-"""The `workcell` command line: run, sweep, check, sequence, replay, robot demo.
+"""The `workcell` command line: run, sweep, check, schema, sequence, replay, robot demo.
 
 Every `CellError` becomes one line on stderr and exit code 2; no traceback reaches the user for
 bad input.
@@ -56,6 +56,8 @@ def _parser() -> argparse.ArgumentParser:
     chk = sub.add_parser("check", help="validate a scenario (keys, types, ranges, reach)")
     chk.add_argument("scenario", nargs="?")
 
+    sub.add_parser("schema", help="print the JSON Schema of the report (`run --json`)")
+
     seq = sub.add_parser("sequence", help="print the cell controller's state table")
     seq.add_argument("scenario", nargs="?")
 
@@ -94,6 +96,10 @@ def _dispatch(args: argparse.Namespace) -> int:
     if args.command == "check":
         from cell.check import check_scenario
         print(check_scenario(args.scenario))
+        return 0
+    if args.command == "schema":
+        from cell.report.schema import schema_text
+        print(schema_text(), end="")
         return 0
     if args.command == "sequence":
         from cell.sequence import describe_sequence

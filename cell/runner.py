@@ -9,12 +9,9 @@ import dataclasses
 import time
 from typing import Any
 
-from cell.analytic import analytic_cycle
 from cell.compose.cell import Cell, build_cell
-from cell.report import build_report
+from cell.report import make_report
 from cell.scenario import Scenario, load
-from cell.fault_report import faults_section
-from cell.timeline import timeline_intervals
 
 __all__ = ["Cell", "build_cell", "make_report", "run_cell", "run_scenario", "scenario_with"]
 
@@ -38,26 +35,6 @@ def run_cell(cell: Cell, parts: int, duration_s: float, progress: bool = False,
         bar.close()
     wall = time.perf_counter() - wall0
     return make_report(cell, wall)
-
-
-def make_report(cell: Cell, wall_time_s: float) -> dict[str, Any]:
-    """The report of a cell that has run."""
-    sim_t = cell.sim.t
-    analytic, breakdown = analytic_cycle(cell)
-    waits = cell.controllers.interlock_waits_s()
-    events = sorted(cell.events, key=lambda e: e["t"])
-    extra = {"seed": cell.scenario.run.seed,
-             "contacts": [{"t": t, "a": a, "b": b} for (a, b), t in cell.sim.contacts.pairs.items()],
-             "timing_s": {"physics": cell.sim.wall_physics_s, "logic_and_signals": cell.sim.wall_logic_s},
-             "signal_changes": len(cell.image.changes),
-             "timeline": timeline_intervals(cell)}
-    if cell.safety is not None:
-        extra["safety"] = cell.safety.report(sim_t, cell.plant.ledger.counts()["parts_completed"])
-    extra["faults"] = faults_section(cell)
-    return build_report(scenario=cell.scenario.name, ledger=cell.plant.ledger, sim_time_s=sim_t,
-                        wall_time_s=wall_time_s, utilization=cell.controllers.utilization(sim_t),
-                        interlock_waits_s=waits, analytic_cycle_time_s=analytic,
-                        analytic_breakdown=breakdown, events=events, extra=extra)
 
 
 def scenario_with(scenario: Scenario, parts: int | None, duration_s: float | None,

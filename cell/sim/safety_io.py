@@ -10,7 +10,9 @@ A PlantIO block (cell.sim.loop): `read(t, img)` runs right after the plant sampl
 - write: the operator's servo targets along its walking path, the gate actuator, and the drives'
   power from `safety.power_on` (cell.sim.safety_power), and logs the safety controller's state
   changes.
-The losses of the `safety` report section are integrated here per scan (`report`).
+The losses of the `safety` report section are integrated here per scan (`report`);
+`disabled_safety_section` is the same section, with the same keys, for a cell without safety
+devices.
 """
 
 from __future__ import annotations
@@ -45,6 +47,8 @@ OPERATOR_HALF_BREADTH_M = 0.275
 MAT_RELEASE_DELAY_S = 0.1
 STOP_STATES = ("protective_stop", "emergency_stop")
 REDUCED_STATE = "reduced_speed"
+NORMAL_STATE = "normal"
+SECONDS_PER_HOUR = 3600.0
 
 
 @dataclass(frozen=True)
@@ -202,24 +206,42 @@ class SafetyIO:
             self.lost_s[REDUCED_STATE] += max(0.0, 1.0 - rate) * self.scan_s
 
     def report(self, controller: Any, sim_time_s: float, parts_completed: int) -> dict[str, Any]:
-        """The `safety` section of the JSON report."""
-        section = controller.report()
-        lost = {k: round(v, 3) for k, v in self.lost_s.items()}
-        total = sum(self.lost_s.values())
-        hours = sim_time_s / 3600.0
-        with_losses = parts_completed / hours if hours > 0 else 0.0
-        productive_h = max(sim_time_s - total, 1e-9) / 3600.0
-        counts: dict[str, int] = {}
-        for e in self.log_events:
-            counts[e["kind"]] = counts.get(e["kind"], 0) + 1
-        section.update({
-            "time_lost_s": lost,
-            "time_lost_total_s": round(total, 3),
-            "throughput_parts_per_h": round(with_losses, 3),
-            "throughput_without_losses_parts_per_h": round(parts_completed / productive_h, 3)
-            if hours > 0 else 0.0,
-            "counts": counts,
-            "log": list(self.log_events),
-            "power_cuts": self.power.cuts,
-        })
-        return section
+        """The `safety` section of the JSON report (the ISO 13855 verdict is CellSafety's)."""
+        return {"enabled": True, **controller.report(),
+                **loss_figures(self.lost_s, self.log_events, self.power.cuts, sim_time_s,
+                               parts_completed)}
+
+
+def loss_figures(lost_s: dict[str, float], log_events: list[dict[str, Any]], power_cuts: int,
+                 sim_time_s: float, parts_completed: int) -> dict[str, Any]:
+    """Time lost by state, throughput with and without it, the safety log and its counts."""
+    lost = {k: round(v, 3) for k, v in lost_s.items()}
+    total = sum(lost_s.values())
+    hours = sim_time_s / SECONDS_PER_HOUR
+    with_losses = parts_completed / hours if hours > 0 else 0.0
+    productive_h = max(sim_time_s - total, 1e-9) / SECONDS_PER_HOUR
+    counts: dict[str, int] = {}
+    for e in log_events:
+        counts[e["kind"]] = counts.get(e["kind"], 0) + 1
+    return {
+        "time_lost_s": lost,
+        "time_lost_total_s": round(total, 3),
+        "throughput_parts_per_h": round(with_losses, 3),
+        "throughput_without_losses_parts_per_h": round(parts_completed / productive_h, 3)
+        if hours > 0 else 0.0,
+        "counts": counts,
+        "log": list(log_events),
+        "power_cuts": power_cuts,
+    }
+
+
+def disabled_safety_section(sim_time_s: float, parts_completed: int) -> dict[str, Any]:
+    """The `safety` section of a cell without safety devices: the keys of an enabled one, the
+    whole run in the normal state, nothing lost, no ISO 13855 check (its figures None)."""
+    lost = {REDUCED_STATE: 0.0, **{state: 0.0 for state in STOP_STATES}}
+    return {"enabled": False,
+            "time_in_state_s": {NORMAL_STATE: sim_time_s, **lost},
+            "time_by_cause_s": {}, "stops": 0, "events": [],
+            **loss_figures(lost, [], 0, sim_time_s, parts_completed),
+            "iso13855": {"required_mm": None, "distance_mm": None, "stopping_time_s": None,
+                         "ok": None, "message": "no light curtain: [safety] is not enabled"}}

@@ -1,9 +1,7 @@
-"""The run report: cycle time, throughput, utilization, interlock waits, and how it prints.
+"""The report as text for a terminal (what `workcell run` prints): tables and summary lines.
 
-Cycle time is the time between successive finished parts leaving the cell (the first part's is
-measured from its release, so a one-part run has a cycle time too); `lead_time_s` is each part's
-time from release to completion. The JSON keys are a contract users script against: extend them,
-never rename them.
+Sections that are always in the report but hold nothing for this cell print one line
+(`safety: not enabled`).
 """
 
 from __future__ import annotations
@@ -11,68 +9,12 @@ from __future__ import annotations
 import io
 from typing import Any
 
-import numpy as np
 from rich.console import Console
 from rich.table import Table
-
-from cell.sim.parts import Ledger
 
 # Interlocks waited at for less than this are listed on one line, not in the table, s (one
 # PLC scan at the fastest scan period of the schema, run.scan_s >= 1 ms).
 WAIT_SHOWN_S = 0.001
-
-
-def stats(values: list[float]) -> dict[str, float | None]:
-    """mean, p50, p95, min, max of a list (None when empty)."""
-    if not values:
-        return {"mean": None, "p50": None, "p95": None, "min": None, "max": None}
-    a = np.asarray(values, dtype=float)
-    return {"mean": float(a.mean()), "p50": float(np.percentile(a, 50)),
-            "p95": float(np.percentile(a, 95)), "min": float(a.min()), "max": float(a.max())}
-
-
-def cycle_times(ledger: Ledger) -> list[float]:
-    """Intervals between successive completions (first one from the first part's release)."""
-    done = sorted(p.completed_s for p in ledger.parts if p.completed_s is not None)
-    if not done:
-        return []
-    first_release = min(p.released_s for p in ledger.parts)
-    return [done[0] - first_release] + list(np.diff(done))
-
-
-
-def build_report(*, scenario: str, ledger: Ledger, sim_time_s: float, wall_time_s: float,
-                 utilization: dict[str, dict[str, float]], interlock_waits_s: dict[str, float],
-                 analytic_cycle_time_s: float, analytic_breakdown: dict[str, float],
-                 events: list[dict[str, Any]], extra: dict[str, Any] | None = None) -> dict[str, Any]:
-    """The report as a JSON-ready dict (see the module docstring for the contract)."""
-    counts = ledger.counts()
-    ct = cycle_times(ledger)
-    steady = ct[1:] if len(ct) > 1 else ct
-    completed = counts["parts_completed"]
-    report: dict[str, Any] = {
-        "scenario": scenario,
-        **counts,
-        "sim_time_s": sim_time_s,
-        "wall_time_s": wall_time_s,
-        "realtime_factor": sim_time_s / wall_time_s if wall_time_s > 0 else None,
-        "cycle_time_s": stats(steady),
-        "first_part_s": ct[0] if ct else None,
-        "lead_time_s": stats([p.completed_s - p.released_s for p in ledger.parts
-                              if p.completed_s is not None]),
-        "throughput_per_hour": (3600.0 / float(np.mean(steady)) if steady else 0.0),
-        "throughput_run_per_hour": completed / sim_time_s * 3600.0 if sim_time_s > 0 else 0.0,
-        "utilization": utilization,
-        "interlock_waits_s": interlock_waits_s,
-        "analytic_cycle_time_s": analytic_cycle_time_s,
-        "analytic_breakdown_s": analytic_breakdown,
-        "scrapped": [{"part": p.id, "reason": p.scrap_reason} for p in ledger.parts
-                     if p.state == "scrapped"],
-        "events": events,
-    }
-    if extra:
-        report.update(extra)
-    return report
 
 
 def _value(v: Any) -> str:
@@ -128,9 +70,14 @@ def format_report(r: dict[str, Any]) -> str:
             con.print(f"simulated minus analytic: {gap:+.2f} s per cycle (I/O handshakes, scan "
                       "latency, sensor dwell, grasp sensing, waits at interlocks)")
     for key in ("safety", "faults"):
-        if key in r and r[key]:
-            con.print(f"{key}: " + ", ".join(f"{k} {_value(v)}" for k, v in r[key].items()
-                                             if not isinstance(v, (list, dict))))
+        section = r.get(key)
+        if not section:
+            continue
+        if section.get("enabled") is False:
+            con.print(f"{key}: not enabled")
+            continue
+        con.print(f"{key}: " + ", ".join(f"{k} {_value(v)}" for k, v in section.items()
+                                         if k != "enabled" and not isinstance(v, (list, dict))))
     con.print(f"simulated {r['sim_time_s']:.1f} s in {r['wall_time_s']:.1f} s wall "
               f"(real-time factor {_fmt(r['realtime_factor'], digits=1)})")
     return buf.getvalue().rstrip()

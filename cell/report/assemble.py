@@ -1,0 +1,81 @@
+"""The one place the run's report is put together, from the sections of the pieces that own them.
+
+Each section comes from the piece that holds its data: the part ledger (counts, cycle and lead
+times, throughput: cell.report.production), the controllers (utilization, waits at interlocks),
+the analytic estimate (cell.analytic), the simulation (contacts, timing, signal changes), the
+timeline (cell.timeline), the safety devices (`CellSafety.report`, or
+`cell.sim.safety_io.disabled_safety_section` for a cell without them) and the fault supervision
+(cell.fault_report). Every key is always present, whatever the cell holds; `schema.json` in
+this package is the JSON Schema of the result. The keys are a contract users script against:
+extend them, never rename or drop them.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from cell.analytic import analytic_cycle
+from cell.fault_report import faults_section
+from cell.report.production import production_section, scrapped_parts
+from cell.sim.parts import Ledger
+from cell.sim.safety_io import disabled_safety_section
+from cell.timeline import timeline_intervals
+
+
+def build_report(*, scenario: str, ledger: Ledger, sim_time_s: float, wall_time_s: float,
+                 utilization: dict[str, dict[str, float]], interlock_waits_s: dict[str, float],
+                 analytic_cycle_time_s: float, analytic_breakdown: dict[str, float],
+                 events: list[dict[str, Any]], extra: dict[str, Any] | None = None) -> dict[str, Any]:
+    """The report's figures in report order, then the further sections of `extra`."""
+    production = production_section(ledger, sim_time_s)
+    counts = {k: v for k, v in production.items() if k.startswith("parts_")}
+    report: dict[str, Any] = {
+        "scenario": scenario,
+        **counts,
+        "sim_time_s": sim_time_s,
+        "wall_time_s": wall_time_s,
+        "realtime_factor": sim_time_s / wall_time_s if wall_time_s > 0 else None,
+        **{k: v for k, v in production.items() if k not in counts},
+        "utilization": utilization,
+        "interlock_waits_s": interlock_waits_s,
+        "analytic_cycle_time_s": analytic_cycle_time_s,
+        "analytic_breakdown_s": analytic_breakdown,
+        "scrapped": scrapped_parts(ledger),
+        "events": events,
+    }
+    if extra:
+        report.update(extra)
+    return report
+
+
+def _simulation_section(cell: Any) -> dict[str, Any]:
+    """The seed, the unwanted contacts, the wall time split and the signal changes of the run."""
+    sim = cell.sim
+    return {"seed": cell.scenario.run.seed,
+            "contacts": [{"t": t, "a": a, "b": b} for (a, b), t in sim.contacts.pairs.items()],
+            "timing_s": {"physics": sim.wall_physics_s, "logic_and_signals": sim.wall_logic_s},
+            "signal_changes": len(cell.image.changes)}
+
+
+def safety_section(cell: Any, sim_time_s: float, parts_completed: int) -> dict[str, Any]:
+    """The `safety` section: the safety devices' own, or the one of a cell without them."""
+    if cell.safety is None:
+        return disabled_safety_section(sim_time_s, parts_completed)
+    return cell.safety.report(sim_time_s, parts_completed)
+
+
+def make_report(cell: Any, wall_time_s: float) -> dict[str, Any]:
+    """The report of a cell that has run (cell.runner.Cell), with every section."""
+    sim_t = cell.sim.t
+    ledger = cell.plant.ledger
+    analytic, breakdown = analytic_cycle(cell)
+    events = sorted(cell.events, key=lambda e: e["t"])
+    extra = {**_simulation_section(cell),
+             "timeline": timeline_intervals(cell),
+             "safety": safety_section(cell, sim_t, ledger.counts()["parts_completed"]),
+             "faults": faults_section(cell)}
+    return build_report(scenario=cell.scenario.name, ledger=ledger, sim_time_s=sim_t,
+                        wall_time_s=wall_time_s, utilization=cell.controllers.utilization(sim_t),
+                        interlock_waits_s=cell.controllers.interlock_waits_s(),
+                        analytic_cycle_time_s=analytic, analytic_breakdown=breakdown,
+                        events=events, extra=extra)
