@@ -1,7 +1,8 @@
 """The JSON report contract of issue 3, written out once for the tests that check a report.
 
 The keys and types below are copied from the issue text (`--json` "writes the same data with at
-least these keys"), not from cell/report.py, so a renamed or retyped key fails the tests.
+least these keys"), not from cell/report/, so a renamed or retyped key fails the tests;
+`schema_problems` checks a report against the package's JSON Schema, which holds every key.
 """
 
 from __future__ import annotations
@@ -52,3 +53,14 @@ def contract_problems(report: dict[str, Any]) -> list[str]:
         out += [f"events[{i}].{k}: {e.get(k)!r}" for k, tp in EVENT_KEYS.items()
                 if not _is(e.get(k), tp)]
     return out
+
+
+def schema_problems(report: dict[str, Any]) -> list[str]:
+    """Every way `report` breaks the package's JSON Schema (cell/report/schema.json), as
+    `path: message` lines (empty when it validates)."""
+    import jsonschema
+
+    from cell.report import report_schema
+
+    validator = jsonschema.Draft202012Validator(report_schema())
+    return [f"{e.json_path}: {e.message}" for e in validator.iter_errors(report)]

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import pytest
-from report_contract import UTILIZATION_KEYS, contract_problems
+from report_contract import UTILIZATION_KEYS, contract_problems, schema_problems
 
 from cell.build.assemble import part_half_extents
 from cell.runner import Cell, build_cell, run_cell, scenario_with
@@ -206,6 +206,7 @@ def test_double_gripper_cycle_is_shorter_by_the_robot_time_the_swap_hides(single
 def test_the_report_keeps_the_json_contract(which: str, request) -> None:
     report = request.getfixturevalue(which).report
     assert contract_problems(report) == []
+    assert schema_problems(report) == []
     assert json.loads(json.dumps(report)) == report
     assert set(report["utilization"]) == {"r1", "mc1", "cv1"}
     for row in report["utilization"].values():   # the four categories split the whole run

@@ -15,15 +15,16 @@ from pathlib import Path
 
 import matplotlib.image
 import pytest
-from report_contract import contract_problems
+from report_contract import contract_problems, schema_problems
 
 from cell.cli import EXIT_BAD_INPUT, main
+from cell.report import report_schema
 from cell.demo import PROGRAM, TCP_SPEED_MPS, run_demo
 from cell.scenario.loader import SCENARIOS_DIR
 from controllers.sequences import table_for
 
 DEFAULT = SCENARIOS_DIR / "robot_centred.toml"
-COMMANDS = ("run", "check", "sequence", "replay", "robot")
+COMMANDS = ("run", "check", "schema", "sequence", "replay", "robot")
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"   # PNG specification, 5.2 (file signature)
 IN_POSITION_MM = 1.5   # 0.001 rad per joint (controllers/robot.py) is about 1 mm at the tool
 SETTLE_S = 0.05        # servo lag kv/kp ~14 ms (models/arm6/README.md) plus settling into the band
@@ -201,6 +202,7 @@ def test_run_writes_the_json_report_to_stdout_and_the_timeline_png(
     assert main(["run", "--parts", "2", "--json", "-", "--timeline", str(png), "--quiet"]) == 0
     report = json.loads(capsys.readouterr().out)
     assert contract_problems(report) == []
+    assert schema_problems(report) == []
     assert report["parts_completed"] == 2 and report["scenario"] == "robot_centred"
     assert png.read_bytes()[:8] == PNG_MAGIC
     height, width, _ = matplotlib.image.imread(png).shape
@@ -217,6 +219,14 @@ def test_run_prints_the_text_report_and_writes_json_to_a_file(
         assert heading in out
     report = json.loads(path.read_text())
     assert report["sim_time_s"] == pytest.approx(3.0)
+
+
+def test_schema_prints_the_report_schema_of_the_package(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["schema"]) == 0
+    printed = json.loads(capsys.readouterr().out)
+    assert printed == report_schema()
+    assert printed["$schema"] == "https://json-schema.org/draft/2020-12/schema"
+    assert {"safety", "faults", "cycle_time_s", "events"} <= set(printed["required"])
 
 
 @pytest.mark.parametrize("flag,name", [("--json", "r.json"), ("--timeline", "x.png")])

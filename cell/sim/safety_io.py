@@ -240,7 +240,7 @@ def disabled_safety_section(sim_time_s: float, parts_completed: int) -> dict[str
     whole run in the normal state, nothing lost, no ISO 13855 check (its figures None)."""
     lost = {REDUCED_STATE: 0.0, **{state: 0.0 for state in STOP_STATES}}
     return {"enabled": False,
-            "time_in_state_s": {NORMAL_STATE: sim_time_s, **lost},
+            "time_in_state_s": {NORMAL_STATE: sim_time_s, **lost}, "time_lost_s": lost,
             "time_by_cause_s": {}, "stops": 0, "events": [],
             **loss_figures(lost, [], 0, sim_time_s, parts_completed),
             "iso13855": {"required_mm": None, "distance_mm": None, "stopping_time_s": None,
