@@ -219,6 +219,8 @@ def test_run_prints_the_text_report_and_writes_json_to_a_file(
         assert heading in out
     report = json.loads(path.read_text())
     assert report["sim_time_s"] == pytest.approx(3.0)
+    assert report["cycle_time_s"]["mean"] is None   # no part finished yet: null figures validate
+    assert schema_problems(report) == []
 
 
 def test_schema_prints_the_report_schema_of_the_package(capsys: pytest.CaptureFixture[str]) -> None:
