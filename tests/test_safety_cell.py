@@ -27,9 +27,8 @@ from cell.runner import Cell, build_cell, run_cell, scenario_with
 from cell.scenario import load
 from cell.scenario.events import EventSpec
 from cell.sim.parts import FINISHED, IN_PROCESS, SCRAPPED, WAITING
-from cell.safety_distance import allowed_robot_speed_mps
 from cell.sim.safety_beams import BeamCaster
-from cell.sim.safety_io import OPERATOR_HALF_BREADTH_M
+from cell.sim.safety_io import MAT_RELEASE_DELAY_S, OPERATOR_HALF_BREADTH_M
 
 REDUCED_MPS = 0.250        # ISO 10218-1 5.6
 STANDSTILL_MPS = 0.001     # the brief's standstill: TCP below 1 mm/s
@@ -44,12 +43,41 @@ class Trace:
     tcp: list[np.ndarray] = field(default_factory=list)
     state: list[str] = field(default_factory=list)
     mat: list[bool] = field(default_factory=list)
+    on_mat: list[bool] = field(default_factory=list)    # a foot wholly on the plate (MuJoCo)
+    near_mat: list[bool] = field(default_factory=list)  # any foot over the plate at all
 
     def arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         t = np.array(self.t)
         p = np.array(self.tcp)
         speed = np.r_[0.0, np.linalg.norm(np.diff(p, axis=0), axis=1) / np.diff(t)]
         return t, speed, np.array(self.state), np.array(self.mat)
+
+
+FEET = ("op1/foot_l", "op1/foot_r")
+PLATE = "mat1/plate"
+STANDING_M = 0.01   # a foot's sole within 1 cm of the plate's top counts as standing on it
+
+
+def _feet_on_plate(m, d) -> tuple[bool, bool]:
+    """From the operator's and the mat's true geometry in MuJoCo, not from the mat's signal:
+    (some foot stands wholly on the plate, some foot is over the plate at all). A foot is a
+    capsule: its axis segment, widened by its radius, is its footprint."""
+    plate = d.geom(PLATE)
+    half = m.geom(PLATE).size
+    R = plate.xmat.reshape(3, 3)
+    top = float(plate.xpos[2] + half[2])
+    wholly = over = False
+    for name in FEET:
+        g, mg = d.geom(name), m.geom(name)
+        r, h = float(mg.size[0]), float(mg.size[1])
+        axis = g.xmat.reshape(3, 3)[:, 2]
+        ends = [R.T @ (g.xpos + k * h * axis - plate.xpos) for k in (-1.0, 1.0)]
+        sole = float(min(e[2] for e in ends)) + float(plate.xpos[2]) - r
+        inside = all(abs(e[0]) <= half[0] - r and abs(e[1]) <= half[1] - r for e in ends)
+        touching = any(abs(e[0]) <= half[0] + r and abs(e[1]) <= half[1] + r for e in ends)
+        wholly |= inside and sole <= top + STANDING_M
+        over |= touching
+    return wholly, over
 
 
 @dataclass
@@ -69,6 +97,9 @@ def _run(scenario, duration_s: float) -> Run:
         trace.tcp.append(d.site_xpos[site].copy())
         trace.state.append(str(img["safety.state"]))
         trace.mat.append(bool(img["safety.mat_pressed"]))
+        on, near = _feet_on_plate(cell.plant.m, d)
+        trace.on_mat.append(on)
+        trace.near_mat.append(near)
 
     cell.sim.on_scan = on_scan
     return Run(cell, run_cell(cell, 0, duration_s), trace)
@@ -97,10 +128,15 @@ def check_invariants(run: Run) -> None:
     """The issue's invariants on one run (asserts)."""
     t, speed, state, mat = run.trace.arrays()
     react = _reaction_s(run)
-    # reduced speed whenever the operator is on the mat, after the reaction time
-    for a, b in _intervals(t, mat):
+    on_mat, near_mat = np.array(run.trace.on_mat), np.array(run.trace.near_mat)
+    # reduced speed whenever the operator stands on the mat (the operator's and the plate's true
+    # positions in MuJoCo), after the reaction time
+    for a, b in _intervals(t, on_mat):
         sel = (t >= a + react) & (t < b)
         assert np.all(speed[sel] <= REDUCED_MPS), (a, b, float(speed[sel].max()))
+    # and the mat's output never sees an operator who is nowhere over it (release delay allowed)
+    for a, b in _intervals(t, mat & ~near_mat):
+        assert b - a <= MAT_RELEASE_DELAY_S + 2 * run.cell.scenario.run.scan_s, (a, b)
     # standstill within the stopping time, and until the stop ends (no motion before reset)
     for a, b in _intervals(t, np.isin(state, STOPS)):
         sel = (t >= a + react) & (t < b)
@@ -217,15 +253,26 @@ def test_ssm_override_follows_the_sensed_distance() -> None:
         sc.safety, ssm=ssm, operator_xy=(0.0, 2.6)))
     cell = build_cell(scenario_with(sc, 0, 0.5, None))
     cell.sim.advance(0.5)
-    io, img = cell.safety.io, cell.image
-    p = io.operator_position()
-    pts = np.vstack([cell.plant.d.xpos[sorted(cell.cmap.robot_bodies)][:, :2],
-                     cell.plant.d.site_xpos[cell.cmap.tcp_site][:2]])
+    img, d = cell.image, cell.plant.d
+    p = d.body("op1/operator").xpos[:2]   # the operator body's true position in MuJoCo
+    pts = np.vstack([d.xpos[sorted(cell.cmap.robot_bodies)][:, :2], d.site_xpos[cell.cmap.tcp_site][:2]])
     distance = float(np.min(np.hypot(*(pts - p).T))) - OPERATOR_HALF_BREADTH_M
     assert float(img["safety.operator_distance_m"]) == pytest.approx(distance, abs=0.01)
-    allowed = allowed_robot_speed_mps(distance, cell.safety.controller.config.ssm.separation)
-    assert float(img["r1.speed_override"]) == pytest.approx(
-        min(1.0, allowed / ssm.nominal_tcp_speed_mps), abs=0.01)
+    # ISO/TS 15066 5.5.4, written out: S_p(v_r) = v_h (T_r + T_s) + v_r T_r + S_s + C + Z_d + Z_r
+    # with T_s = v_r / a and S_s = v_r^2 / (2 a); the commanded speed is the largest v_r whose
+    # S_p fits in the sensed distance (or the nominal speed when that fits).
+    sp = cell.safety.controller.config.ssm.separation
+    v = float(img["r1.speed_override"]) * ssm.nominal_tcp_speed_mps
+    a = sp.braking_decel_mps2
+
+    def s_p(v_r: float) -> float:
+        return (sp.human_speed_mps * (sp.reaction_time_s + v_r / a) + v_r * sp.reaction_time_s
+                + v_r ** 2 / (2 * a) + sp.intrusion_m + sp.human_uncertainty_m + sp.robot_uncertainty_m)
+
+    if v < ssm.nominal_tcp_speed_mps - 1e-9:
+        assert s_p(v) == pytest.approx(distance, abs=0.01)
+    else:
+        assert s_p(v) <= distance + 0.01
     assert str(img["safety.state"]) == ("reduced_speed" if distance < ssm.warning_distance_m
                                         else "normal")
 
