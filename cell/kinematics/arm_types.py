@@ -77,3 +77,21 @@ def puma560(with_limits: bool = True, base: ArrayLike = np.eye(4), tool: ArrayLi
     links = [DHLink(d, a, al) for d, a, al in zip(PUMA560_D, PUMA560_A, PUMA560_ALPHA)]
     qlim = np.array(PUMA560_QLIM_DEG, dtype=float) * _DEG if with_limits else None
     return DHRobot(links, base=base, tool=tool, qlim=qlim, name="puma560")
+
+
+def cartesian_arm(
+    stroke_z_m: tuple[float, float] = (0.0, 1.0),
+    stroke_y_m: tuple[float, float] = (0.0, 1.0),
+    stroke_x_m: tuple[float, float] = (0.0, 1.0),
+) -> DHRobot:
+    """Cartesian arm P-P-P: three perpendicular slides along z0, then y0, then x0 of the base.
+
+    Spong, Hutchinson & Vidyasagar, Robot Modeling and Control (2006) sec. 3.3, cartesian
+    manipulator: (a, alpha, d, theta) = (0, -pi/2, q1, 0), (0, -pi/2, q2, -pi/2), (0, 0, q3, 0).
+    """
+    links = [
+        DHLink(0.0, 0.0, -math.pi / 2, prismatic=True),
+        DHLink(0.0, 0.0, -math.pi / 2, offset=-math.pi / 2, prismatic=True),
+        DHLink(0.0, 0.0, 0.0, prismatic=True),
+    ]
+    return DHRobot(links, qlim=[stroke_z_m, stroke_y_m, stroke_x_m], name="cartesian")

@@ -23,11 +23,21 @@ from numpy.typing import ArrayLike, NDArray
 SINGULAR_THRESHOLD = 1e-3
 
 
+Vector3 = tuple[float, float, float]
+Matrix3 = tuple[Vector3, Vector3, Vector3]
+_ZERO3: Vector3 = (0.0, 0.0, 0.0)
+_ZERO33: Matrix3 = (_ZERO3, _ZERO3, _ZERO3)
+
+
 @dataclass(frozen=True)
 class DHLink:
     """One standard DH link: d (m), a (m), alpha (rad), offset (rad) added to theta.
 
     Revolute: theta = q + offset, d fixed. Prismatic: d_total = d + q, theta = offset fixed.
+    Dynamic parameters (standard DH, the link that joint i moves, expressed in DH frame i):
+    m the mass (kg), r the centre of mass (m, in frame i), I the 3x3 inertia about the centre
+    of mass (kg m^2, axes of frame i). The defaults are a massless link. r and I are stored as
+    tuples so the link stays hashable; `r_vec` and `I_mat` give them as arrays.
     """
 
     d: float
@@ -35,6 +45,40 @@ class DHLink:
     alpha: float
     offset: float = 0.0
     prismatic: bool = False
+    m: float = 0.0
+    r: Vector3 = _ZERO3
+    I: Matrix3 = _ZERO33  # noqa: E741 (the inertia tensor's usual name; part of the public API)
+
+    def __post_init__(self) -> None:
+        m = float(self.m)
+        r = np.asarray(self.r, dtype=float)
+        inertia = np.asarray(self.I, dtype=float)
+        if not np.isfinite(m) or m < 0.0:
+            raise ValueError(f"DHLink.m: expected a mass >= 0 kg, got {self.m!r}")
+        if r.shape != (3,) or not np.all(np.isfinite(r)):
+            raise ValueError(f"DHLink.r: expected a finite 3-vector (m), got {self.r!r}")
+        if inertia.shape != (3, 3) or not np.all(np.isfinite(inertia)):
+            raise ValueError(f"DHLink.I: expected a finite 3x3 matrix (kg m^2), got {self.I!r}")
+        if not np.allclose(inertia, inertia.T, rtol=0.0, atol=1e-12 * max(1.0, np.abs(inertia).max())):
+            raise ValueError(f"DHLink.I: the inertia tensor must be symmetric, got {inertia.tolist()}")
+        object.__setattr__(self, "m", m)
+        object.__setattr__(self, "r", tuple(float(v) for v in r))
+        object.__setattr__(self, "I", tuple(tuple(float(v) for v in row) for row in inertia))
+
+    @property
+    def r_vec(self) -> NDArray[np.float64]:
+        """Centre of mass (3,) in DH frame i, m."""
+        return np.array(self.r)
+
+    @property
+    def I_mat(self) -> NDArray[np.float64]:  # noqa: N802 (I is the inertia tensor)
+        """Inertia (3, 3) about the centre of mass, axes of DH frame i, kg m^2."""
+        return np.array(self.I)
+
+    @property
+    def has_mass(self) -> bool:
+        """True when the link carries mass or rotational inertia."""
+        return self.m > 0.0 or any(v != 0.0 for row in self.I for v in row)
 
     def transform(self, q: float) -> NDArray[np.float64]:
         """A_i(q) = Rz(theta) Tz(d) Tx(a) Rx(alpha) as a (4, 4) array (the notes' A_i^{i-1})."""
