@@ -6,16 +6,20 @@ world_T_tool = base @ A_1 ... A_n @ tool (notes, procedure step 10: T_e^b = T_0^
 
 fk and jacobian run in the robot controller at the path-update rate (250 Hz default), so the
 constants of the table are stored as arrays once and each call fills a preallocated stack of
-link transforms (a DHRobot is therefore not safe to share between threads).
+link transforms (a DHRobot is therefore not safe to share between threads). The dynamics
+(rne, inertia, gravload, coriolis_centrifugal) are in newton_euler, called from the methods here.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Sequence
+from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+
+if TYPE_CHECKING:
+    from cell.kinematics.payload import Payload
 
 # Default threshold of `is_singular` on `singularity_measure` (dimensionless smallest singular
 # value of the length-scaled Jacobian): 1e-3 means a Cartesian speed of 1 length-scale per second
@@ -221,23 +225,35 @@ class DHRobot:
             np.matmul(frames[i], A[i], out=frames[i + 1])
         return frames
 
+    def _links_many(self, qs: ArrayLike) -> NDArray[np.float64]:
+        qs = np.asarray(qs, dtype=float)
+        if qs.ndim != 2 or qs.shape[1] != self.n:
+            raise ValueError(f"{self.name}: qs must have shape (m, {self.n}), got {qs.shape}")
+        theta = self._theta0 + self._revolute_f * qs  # (m, n)
+        A = np.broadcast_to(self._A, (qs.shape[0], self.n, 4, 4)).copy()
+        A[:, :, :2, :] = np.cos(theta)[..., None, None] * self._P + np.sin(theta)[..., None, None] * self._Q
+        A[:, :, 2, 3] = self._d0 + self._prismatic_f * qs
+        return A
+
     def fk_many(self, qs: ArrayLike) -> NDArray[np.float64]:
         """(m, 4, 4) world_T_tool for each row of qs (m, n), vectorised over the rows.
 
         For traces of sampled trajectories (TCP paths, recordings) instead of m calls of fk.
         """
-        qs = np.asarray(qs, dtype=float)
-        if qs.ndim != 2 or qs.shape[1] != self.n:
-            raise ValueError(f"{self.name}: qs must have shape (m, {self.n}), got {qs.shape}")
-        m = qs.shape[0]
-        theta = self._theta0 + self._revolute_f * qs  # (m, n)
-        A = np.broadcast_to(self._A, (m, self.n, 4, 4)).copy()
-        A[:, :, :2, :] = np.cos(theta)[..., None, None] * self._P + np.sin(theta)[..., None, None] * self._Q
-        A[:, :, 2, 3] = self._d0 + self._prismatic_f * qs
-        T = np.broadcast_to(self.base, (m, 4, 4)).copy()
+        A = self._links_many(qs)
+        T = np.broadcast_to(self.base, (A.shape[0], 4, 4)).copy()
         for i in range(self.n):
             T = T @ A[:, i]
         return T @ self.tool
+
+    def fk_all_many(self, qs: ArrayLike) -> NDArray[np.float64]:
+        """(m, n+1, 4, 4) world_T_frame_i, i = 0..n, for each row of qs (m, n) (no tool)."""
+        A = self._links_many(qs)
+        frames = np.empty((A.shape[0], self.n + 1, 4, 4))
+        frames[:, 0] = self.base
+        for i in range(self.n):
+            np.matmul(frames[:, i], A[:, i], out=frames[:, i + 1])
+        return frames
 
     def fk_jacobian(self, q: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """(world_T_tool, J) from one pass over the chain; see `jacobian`."""
@@ -322,6 +338,44 @@ class DHRobot:
     def is_singular(self, q: ArrayLike, threshold: float = SINGULAR_THRESHOLD) -> bool:
         """True when `singularity_measure(q)` < threshold (default SINGULAR_THRESHOLD)."""
         return self.singularity_measure(q) < threshold
+
+    # ----------------------------------------------------------------------------- dynamics
+    def rne(
+        self,
+        q: ArrayLike,
+        qd: ArrayLike,
+        qdd: ArrayLike,
+        gravity: ArrayLike = (0.0, 0.0, -9.81),
+        payload: Payload | None = None,
+    ) -> NDArray[np.float64]:
+        """Joint torques (N m; N for prismatic joints), (n,), by recursive Newton-Euler.
+
+        tau = D(q) qdd + h(q, qd) + c(q) for the links' m, r, I; gravity is the gravitational
+        acceleration (m/s^2) in the base frame (the frame `base` is given in); payload is a
+        rigid body at the tool. Rows of (m, n) arrays give (m, n) torques; see newton_euler.
+        """
+        from cell.kinematics.newton_euler import rne
+
+        return rne(self, q, qd, qdd, gravity, payload)
+
+    def inertia(self, q: ArrayLike, payload: Payload | None = None) -> NDArray[np.float64]:
+        """Joint-space mass matrix D(q), (n, n), kg m^2 (kg for prismatic rows and columns)."""
+        from cell.kinematics.newton_euler import inertia
+
+        return inertia(self, q, payload)
+
+    def gravload(
+        self, q: ArrayLike, gravity: ArrayLike = (0.0, 0.0, -9.81), payload: Payload | None = None
+    ) -> NDArray[np.float64]:
+        """Gravity torques c(q), (n,): what holds the arm still at q."""
+        zero = np.zeros(self.n)
+        return self.rne(q, zero, zero, gravity, payload)
+
+    def coriolis_centrifugal(
+        self, q: ArrayLike, qd: ArrayLike, payload: Payload | None = None
+    ) -> NDArray[np.float64]:
+        """Coriolis and centrifugal torques h(q, qd), (n,) (no gravity, no acceleration)."""
+        return self.rne(q, qd, np.zeros(self.n), (0.0, 0.0, 0.0), payload)
 
     # ----------------------------------------------------------------------------- inverse
     def ik(self, T: ArrayLike, q_near: ArrayLike | None = None) -> list[NDArray[np.float64]]:
