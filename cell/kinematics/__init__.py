@@ -4,7 +4,8 @@ DHLink/DHRobot (dh), closed-form Pieper IK (ik_pieper), damped least squares IK 
 the lecture notes' planar closed forms (planar), arm6 from its DH table (arm6) and the other
 textbook anatomies (arm_types), a MuJoCo model of any DH table (dh_mjcf: dh_spec, dh_model,
 imported on first use so that importing the kinematics does not load MuJoCo) and the payload at
-the tool (payload).
+the tool (payload); the dynamics: DHRobot.rne / inertia (newton_euler) and the
+Lagrange-Euler formulation (lagrange).
 """
 
 from typing import Any
@@ -13,6 +14,7 @@ from cell.kinematics.arm6 import Arm6Spec, arm6_robot, load_arm6
 from cell.kinematics.dh import SINGULAR_THRESHOLD, DHLink, DHRobot
 from cell.kinematics.ik_numeric import ik_numeric
 from cell.kinematics.ik_pieper import NoClosedFormError, ik_pieper
+from cell.kinematics.lagrange import LagrangeTerms, lagrange_euler, lagrange_terms, pseudo_inertia
 from cell.kinematics.payload import Payload
 from cell.kinematics.planar import planar2_fk, planar2_ik, planar3_fk, planar3_ik
 from cell.kinematics.transforms import inv_transform, pose_error, rotation_exp, rotation_log
@@ -22,6 +24,7 @@ __all__ = [
     "Arm6Spec",
     "DHLink",
     "DHRobot",
+    "LagrangeTerms",
     "NoClosedFormError",
     "Payload",
     "arm6_robot",
@@ -30,12 +33,15 @@ __all__ = [
     "ik_numeric",
     "ik_pieper",
     "inv_transform",
+    "lagrange_euler",
+    "lagrange_terms",
     "load_arm6",
     "planar2_fk",
     "planar2_ik",
     "planar3_fk",
     "planar3_ik",
     "pose_error",
+    "pseudo_inertia",
     "rotation_exp",
     "rotation_log",
 ]
