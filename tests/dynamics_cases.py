@@ -43,3 +43,16 @@ def random_state(robot: DHRobot, seed: int) -> tuple[np.ndarray, np.ndarray, np.
     else:
         q = rng.uniform(robot.qlim[:, 0], robot.qlim[:, 1])
     return q, rng.uniform(-2.0, 2.0, robot.n), rng.uniform(-3.0, 3.0, robot.n)
+
+
+def cylinder_inertia(mass_kg: float, radius_m: float, length_m: float, axis: int) -> np.ndarray:
+    """Solid cylinder about its centre: m r^2 / 2 about its axis, m (3 r^2 + l^2) / 12 across."""
+    across = mass_kg * (3.0 * radius_m**2 + length_m**2) / 12.0
+    diag = np.full(3, across)
+    diag[axis] = mass_kg * radius_m**2 / 2.0
+    return np.diag(diag)
+
+
+def box_inertia(mass_kg: float, sx_m: float, sy_m: float, sz_m: float) -> np.ndarray:
+    """Solid box about its centre: m (b^2 + c^2) / 12 about each axis."""
+    return np.diag(mass_kg / 12.0 * np.array([sy_m**2 + sz_m**2, sx_m**2 + sz_m**2, sx_m**2 + sy_m**2]))

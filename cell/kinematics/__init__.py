@@ -4,13 +4,14 @@ DHLink/DHRobot (dh), closed-form Pieper IK (ik_pieper), damped least squares IK 
 the lecture notes' planar closed forms (planar), arm6 from its DH table (arm6) and the other
 textbook anatomies (arm_types), a MuJoCo model of any DH table (dh_mjcf: dh_spec, dh_model,
 imported on first use so that importing the kinematics does not load MuJoCo) and the payload at
-the tool (payload); the dynamics: DHRobot.rne / inertia (newton_euler) and the
-Lagrange-Euler formulation (lagrange).
+the tool (payload); arm6 with its link masses (arm6_dynamics); the dynamics: DHRobot.rne and
+DHRobot.inertia (newton_euler) and the Lagrange-Euler formulation (lagrange).
 """
 
 from typing import Any
 
 from cell.kinematics.arm6 import Arm6Spec, arm6_robot, load_arm6
+from cell.kinematics.arm6_dynamics import arm6_dynamic_robot, arm6_link_dynamics
 from cell.kinematics.dh import SINGULAR_THRESHOLD, DHLink, DHRobot
 from cell.kinematics.ik_numeric import ik_numeric
 from cell.kinematics.ik_pieper import NoClosedFormError, ik_pieper
@@ -27,6 +28,8 @@ __all__ = [
     "LagrangeTerms",
     "NoClosedFormError",
     "Payload",
+    "arm6_dynamic_robot",
+    "arm6_link_dynamics",
     "arm6_robot",
     "dh_model",
     "dh_spec",
