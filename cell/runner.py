@@ -15,8 +15,10 @@ import numpy as np
 
 from cell.analytic import analytic_cycle
 from cell.build.cellmap import CellMap, compile_cell
+from cell.build.payload import cell_payload_check
 from cell.build.program import Program, build_program
 from cell.kinematics.arm6 import load_arm6
+from cell.payload_report import payload_section
 from cell.report import build_report
 from cell.scenario import Scenario, load
 from cell.signals import SignalImage
@@ -49,6 +51,7 @@ class Cell:
     sim: Simulation
     events: list[dict[str, Any]] = field(default_factory=list)
     safety: Any = None   # cell.sim.safety_setup.CellSafety when [safety] is enabled
+    payload_check: Any = None   # cell.trajectory.payload_check.PayloadCheck of the robot
 
 
 def _watch(cmap: CellMap) -> tuple[np.ndarray, dict[int, str]]:
@@ -83,11 +86,13 @@ def build_cell(scenario: Scenario, recorder=None) -> Cell:
     plant = Plant(cmap, scenario, log, home_q=program.points["home"])
     spec = load_arm6()
     rs = scenario.robot
+    check = cell_payload_check(scenario, cmap, program)
     robot = RobotController(
         rs.name, program.robot, spec.vmax * rs.joint_speed, spec.amax * rs.joint_accel,
         program.points, program.jobs, tools=program.tools, tcp_speed_mps=rs.tcp_speed_mps,
         tcp_accel_mps2=rs.tcp_accel_mps2, path_rate_hz=scenario.run.path_rate_hz, home="home",
-        zones=program.zones, timeout_s=rs.job_timeout_s, q_initial=program.points["home"])
+        zones=program.zones, timeout_s=rs.job_timeout_s, q_initial=program.points["home"],
+        move_check=check.fit)
     variant = "double" if scenario.gripper.kind == "double" else "single"
     machines = scenario.all_machines
     cell_cfg = CellConfig(robot=rs.name, machine=machines[0].name,
@@ -120,7 +125,7 @@ def build_cell(scenario: Scenario, recorder=None) -> Cell:
                      path_rate_hz=scenario.run.path_rate_hz, source=scenario.source or scenario.name,
                      watch=_watch(cmap), recorder=recorder, io_blocks=io_blocks,
                      skip_quiescent=scenario.run.skip_quiescent, motion=robot)
-    return Cell(scenario, cmap, program, plant, image, controllers, robot, sim, events, safety)
+    return Cell(scenario, cmap, program, plant, image, controllers, robot, sim, events, safety, check)
 
 
 def run_cell(cell: Cell, parts: int, duration_s: float, progress: bool = False,
@@ -158,6 +163,9 @@ def make_report(cell: Cell, wall_time_s: float) -> dict[str, Any]:
     if cell.safety is not None:
         extra["safety"] = cell.safety.report(sim_t, cell.plant.ledger.counts()["parts_completed"])
     extra["faults"] = faults_section(cell)
+    check = cell.payload_check
+    extra["payload"] = payload_section(cell.robot.load_log, check.payload if check else None,
+                                       check.rated if check else load_arm6().torque)
     return build_report(scenario=cell.scenario.name, ledger=cell.plant.ledger, sim_time_s=sim_t,
                         wall_time_s=wall_time_s, utilization=cell.controllers.utilization(sim_t),
                         interlock_waits_s=waits, analytic_cycle_time_s=analytic,

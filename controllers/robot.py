@@ -13,7 +13,9 @@ fault before any motion); during the job the path time advances at the override 
 a bounded ramp (cell.trajectory.timescale). A move not in position within `timeout_s` of moving
 time faults with "timeout". A start clears a fault. The controller never touches MuJoCo.
 Taught points are joint vectors (rad) or poses world_T_tcp of the job's tool; `tools` maps a tool
-name to flange_T_tcp (frame n of the DH table to the tool centre point).
+name to flange_T_tcp (frame n of the DH table to the tool centre point). An injected
+`move_check` (the cell's payload check) may slow each planned move to keep its joint torques
+within their ratings; `load_log` keeps the worst result per job and move of the jobs run.
 """
 
 from __future__ import annotations
@@ -26,7 +28,7 @@ from cell.errors import ScenarioError
 from cell.kinematics.dh import DHRobot
 from cell.trajectory import DEFAULT_RAMP_PER_S, PathTimeScaler, validate_rate
 from controllers.robot_jobs import Job, check_point, check_program
-from controllers.robot_planner import MotionPlanner, PlannedMove, PlanningError
+from controllers.robot_planner import LoadLog, MotionPlanner, MoveCheck, PlannedMove, PlanningError
 
 # ISO 10218-1:2011, 5.6: reduced speed control, TCP speed at most 250 mm/s.
 REDUCED_SPEED_MPS = 0.25
@@ -69,7 +71,7 @@ class RobotController:
                  zones: dict[str, tuple[object, object]] | None = None, timeout_s: float = 30.0,
                  in_position_tol_rad: float = IN_POSITION_TOL_RAD,
                  override_ramp_per_s: float = DEFAULT_RAMP_PER_S,
-                 q_initial: object | None = None) -> None:
+                 q_initial: object | None = None, move_check: MoveCheck | None = None) -> None:
         self.name = name
         self.robot = robot
         n = robot.n
@@ -91,7 +93,9 @@ class RobotController:
         self.path_rate_hz = validate_rate(path_rate_hz)
         self.planner = MotionPlanner(robot, np.broadcast_to(np.asarray(vmax, float), (n,)),
                                      np.broadcast_to(np.asarray(amax, float), (n,)), self.points,
-                                     self.tools, tcp_speed_mps, tcp_accel_mps2, self.path_rate_hz)
+                                     self.tools, tcp_speed_mps, tcp_accel_mps2, self.path_rate_hz,
+                                     move_check)
+        self.load_log = LoadLog()  # worst torque load per job and move run (with a move_check)
         first_tool = next(iter(self.tools))
         self.q_home = self.planner.joint_target(home, first_tool, np.zeros(n))
         self.q_setpoint = (self.q_home.copy() if q_initial is None
@@ -224,6 +228,7 @@ class RobotController:
         except PlanningError as exc:
             self._set_fault(str(exc))
             return
+        self.load_log.note(job, self.plans)
         self.job = job
         self.move_index = 0
         self.busy = True

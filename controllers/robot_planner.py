@@ -5,18 +5,22 @@ at its start and any IK failure or singularity is found before the robot moves. 
 solved by IK for the branch nearest the start of the move. Each planned move also carries the
 highest TCP speed it reaches at full rate (over every tool of the robot and the flange), which
 the controller uses to scale its path time for reduced speed. Plans are cached: a cycle repeats
-the same moves from the same setpoints.
+the same moves from the same setpoints. An optional `move_check` (the cell's payload check,
+cell.trajectory.payload_check.PayloadCheck.fit) may slow each planned trajectory and reports its
+torque load; `LoadLog` keeps the worst load per job and move of the jobs that ran.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Callable
 
 import numpy as np
 
 from cell.errors import CellError, UnreachableError
 from cell.kinematics.dh import DHRobot
 from cell.trajectory import JointTrajectory, joint_move, linear_move, slew
+from cell.trajectory.payload_check import MoveLoad
 from controllers.robot_jobs import Job, Move
 
 # Plans kept per controller (moves of a cycle x pallet slots, with room to spare).
@@ -27,13 +31,51 @@ class PlanningError(CellError):
     """A move of a job cannot be planned; the message names the job, the move and the cause."""
 
 
+# A check of a planned trajectory: the trajectory to run (slowed if it must be) and its load.
+MoveCheck = Callable[[JointTrajectory], tuple[JointTrajectory, MoveLoad]]
+
+
 @dataclass(frozen=True)
 class PlannedMove:
-    """A move, its trajectory and the highest TCP speed (m/s) along it at full path rate."""
+    """A move, its trajectory and the highest TCP speed (m/s) along it at full path rate;
+    `load` is the move check's result (None without a check)."""
 
     move: Move
     trajectory: JointTrajectory
     peak_tcp_speed_mps: float
+    load: MoveLoad | None = None
+
+
+@dataclass
+class MoveLoadRecord:
+    """The worst load seen for one move of one job: largest slow-down factor, smallest torque
+    margin per joint (1 - |tau| / tau_rated), and whether every planning of it fitted."""
+
+    move: str
+    factor: float
+    margin: np.ndarray
+    fits: bool
+
+
+@dataclass
+class LoadLog:
+    """Worst MoveLoad per (job, move number) of the jobs started, for the run's report."""
+
+    records: dict[tuple[str, int], MoveLoadRecord] = field(default_factory=dict)
+
+    def note(self, job: Job, plans: list[PlannedMove]) -> None:
+        for i, planned in enumerate(plans):
+            load = planned.load
+            if load is None:
+                continue
+            key = (job.name, i + 1)
+            rec = self.records.get(key)
+            if rec is None:
+                self.records[key] = MoveLoadRecord(str(planned.move), load.factor, load.margin, load.fits)
+            else:
+                rec.factor = max(rec.factor, load.factor)
+                rec.margin = np.minimum(rec.margin, load.margin)
+                rec.fits = rec.fits and load.fits
 
 
 class MotionPlanner:
@@ -41,8 +83,10 @@ class MotionPlanner:
 
     def __init__(self, robot: DHRobot, vmax: np.ndarray, amax: np.ndarray,
                  points: dict[str, np.ndarray], tools: dict[str, np.ndarray],
-                 tcp_speed_mps: float, tcp_accel_mps2: float, path_rate_hz: float) -> None:
+                 tcp_speed_mps: float, tcp_accel_mps2: float, path_rate_hz: float,
+                 move_check: MoveCheck | None = None) -> None:
         self.robot = robot
+        self.move_check = move_check
         self.vmax = np.asarray(vmax, dtype=float)
         self.amax = np.asarray(amax, dtype=float)
         self.points = points
@@ -90,7 +134,10 @@ class MotionPlanner:
             target = self.joint_target(move.point, tool, q_from)
             motion = slew if move.kind == "slew" else joint_move
             traj = motion(q_from, target, self.vmax, self.amax, speed=move.speed)
-        planned = PlannedMove(move, traj, self.peak_tcp_speed(traj))
+        load = None
+        if self.move_check is not None:
+            traj, load = self.move_check(traj)
+        planned = PlannedMove(move, traj, self.peak_tcp_speed(traj), load)
         if len(self._cache) >= _CACHE_SIZE:
             self._cache.pop(next(iter(self._cache)))
         self._cache[key] = planned

@@ -44,6 +44,10 @@ class RobotSpec:
     home_yaw_deg: float = spec(165.0, lo=-170.0, hi=170.0,
                                doc="J1 of the home pose (the model's home keyframe otherwise)")
     home_deg: tuple[float, ...] = spec((), doc="a taught home pose, six joint angles in degrees")
+    rated_torque_fraction: float = spec(1.0, lo=0.05, hi=1.0,
+                                        doc="share of each joint's rated torque (the model's "
+                                        "dh.toml torque_nm) a move may use: the payload check "
+                                        "slows moves to fit it; below 1 for weaker drives")
 
 
 @dataclass(frozen=True)
