@@ -47,7 +47,8 @@ def payload_section(log: LoadLog, payload: Payload | None, rated_torque_nm: Any)
     return {
         "checked": payload is not None,
         "payload_kg": round(payload.mass_kg, 6) if payload is not None else 0.0,
-        "payload_com_flange_m": [round(v, 6) for v in payload.com_tool_m] if payload is not None else [0.0] * 3,
+        "payload_com_flange_m": ([round(v, 6) for v in payload.com_tool_m] if payload is not None
+                                 else [0.0, 0.0, 0.0]),
         "rated_torque_nm": [float(v) for v in np.asarray(rated_torque_nm, dtype=float)],
         "min_torque_margin": worst_all,
         "torque_margin_per_job": margins,

@@ -96,8 +96,8 @@ def test_time_scaled_trajectory_by_finite_differences() -> None:
 
 def test_payload_section_has_every_key_and_the_worst_margins() -> None:
     empty = payload_section(LoadLog(), None, SPEC.torque)
-    keys = {"checked", "payload_kg", "payload_com_flange_m", "rated_torque_nm", "min_torque_margin",
-            "torque_margin_per_job", "slowed_moves", "overloaded_moves"}
+    keys = {"checked", "payload_kg", "payload_com_flange_m", "rated_torque_nm",
+            "min_torque_margin", "torque_margin_per_job", "slowed_moves", "overloaded_moves"}
     assert set(empty) == keys and empty["slowed_moves"] == [] and empty["min_torque_margin"] is None
     check = PayloadCheck(ROBOT, SPEC.torque, HEAVY)
     traj = _move()
@@ -107,7 +107,8 @@ def test_payload_section_has_every_key_and_the_worst_margins() -> None:
     small = joint_move(Q_TO, Q_TO + 0.05, SPEC.vmax, SPEC.amax)
     light = PayloadCheck(ROBOT, SPEC.torque, Payload(0.5)).fit(small)[1]
     assert light.factor == 1.0
-    log.note(job, [PlannedMove(job.moves[0], fitted, 0.0, load), PlannedMove(job.moves[1], small, 0.0, light)])
+    log.note(job, [PlannedMove(job.moves[0], fitted, 0.0, load),
+                   PlannedMove(job.moves[1], small, 0.0, light)])
     section = payload_section(log, HEAVY, SPEC.torque)
     assert set(section) == keys and section["payload_kg"] == 12.0
     assert section["slowed_moves"] == [{"job": "transfer", "move": 1, "motion": "joint a",

@@ -81,7 +81,7 @@ def build_cell(scenario: Scenario, recorder=None) -> Cell:
     plant = Plant(cmap, scenario, log, home_q=program.points["home"])
     spec = load_arm6()
     rs = scenario.robot
-    check = cell_payload_check(scenario, cmap, program)
+    check = cell_payload_check(scenario, cmap, program, spec.torque)
     robot = RobotController(
         rs.name, program.robot, spec.vmax * rs.joint_speed, spec.amax * rs.joint_accel,
         program.points, program.jobs, tools=program.tools, tcp_speed_mps=rs.tcp_speed_mps,
