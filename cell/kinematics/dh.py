@@ -6,16 +6,20 @@ world_T_tool = base @ A_1 ... A_n @ tool (notes, procedure step 10: T_e^b = T_0^
 
 fk and jacobian run in the robot controller at the path-update rate (250 Hz default), so the
 constants of the table are stored as arrays once and each call fills a preallocated stack of
-link transforms (a DHRobot is therefore not safe to share between threads).
+link transforms (a DHRobot is therefore not safe to share between threads). The dynamics
+(rne, inertia, gravload, coriolis_centrifugal) are in newton_euler, called from the methods here.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Sequence
+from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+
+if TYPE_CHECKING:
+    from cell.kinematics.payload import Payload
 
 # Default threshold of `is_singular` on `singularity_measure` (dimensionless smallest singular
 # value of the length-scaled Jacobian): 1e-3 means a Cartesian speed of 1 length-scale per second
@@ -23,11 +27,21 @@ from numpy.typing import ArrayLike, NDArray
 SINGULAR_THRESHOLD = 1e-3
 
 
+Vector3 = tuple[float, float, float]
+Matrix3 = tuple[Vector3, Vector3, Vector3]
+_ZERO3: Vector3 = (0.0, 0.0, 0.0)
+_ZERO33: Matrix3 = (_ZERO3, _ZERO3, _ZERO3)
+
+
 @dataclass(frozen=True)
 class DHLink:
     """One standard DH link: d (m), a (m), alpha (rad), offset (rad) added to theta.
 
     Revolute: theta = q + offset, d fixed. Prismatic: d_total = d + q, theta = offset fixed.
+    Dynamic parameters (standard DH, the link that joint i moves, expressed in DH frame i):
+    m the mass (kg), r the centre of mass (m, in frame i), I the 3x3 inertia about the centre
+    of mass (kg m^2, axes of frame i). The defaults are a massless link. r and I are stored as
+    tuples so the link stays hashable; `r_vec` and `I_mat` give them as arrays.
     """
 
     d: float
@@ -35,6 +49,40 @@ class DHLink:
     alpha: float
     offset: float = 0.0
     prismatic: bool = False
+    m: float = 0.0
+    r: Vector3 = _ZERO3
+    I: Matrix3 = _ZERO33  # noqa: E741 (the inertia tensor's usual name; part of the public API)
+
+    def __post_init__(self) -> None:
+        m = float(self.m)
+        r = np.asarray(self.r, dtype=float)
+        inertia = np.asarray(self.I, dtype=float)
+        if not np.isfinite(m) or m < 0.0:
+            raise ValueError(f"DHLink.m: expected a mass >= 0 kg, got {self.m!r}")
+        if r.shape != (3,) or not np.all(np.isfinite(r)):
+            raise ValueError(f"DHLink.r: expected a finite 3-vector (m), got {self.r!r}")
+        if inertia.shape != (3, 3) or not np.all(np.isfinite(inertia)):
+            raise ValueError(f"DHLink.I: expected a finite 3x3 matrix (kg m^2), got {self.I!r}")
+        if not np.allclose(inertia, inertia.T, rtol=0.0, atol=1e-12 * max(1.0, np.abs(inertia).max())):
+            raise ValueError(f"DHLink.I: the inertia tensor must be symmetric, got {inertia.tolist()}")
+        object.__setattr__(self, "m", m)
+        object.__setattr__(self, "r", tuple(float(v) for v in r))
+        object.__setattr__(self, "I", tuple(tuple(float(v) for v in row) for row in inertia))
+
+    @property
+    def r_vec(self) -> NDArray[np.float64]:
+        """Centre of mass (3,) in DH frame i, m."""
+        return np.array(self.r)
+
+    @property
+    def I_mat(self) -> NDArray[np.float64]:  # noqa: N802 (I is the inertia tensor)
+        """Inertia (3, 3) about the centre of mass, axes of DH frame i, kg m^2."""
+        return np.array(self.I)
+
+    @property
+    def has_mass(self) -> bool:
+        """True when the link carries mass or rotational inertia."""
+        return self.m > 0.0 or any(v != 0.0 for row in self.I for v in row)
 
     def transform(self, q: float) -> NDArray[np.float64]:
         """A_i(q) = Rz(theta) Tz(d) Tx(a) Rx(alpha) as a (4, 4) array (the notes' A_i^{i-1})."""
@@ -177,23 +225,35 @@ class DHRobot:
             np.matmul(frames[i], A[i], out=frames[i + 1])
         return frames
 
+    def _links_many(self, qs: ArrayLike) -> NDArray[np.float64]:
+        qs = np.asarray(qs, dtype=float)
+        if qs.ndim != 2 or qs.shape[1] != self.n:
+            raise ValueError(f"{self.name}: qs must have shape (m, {self.n}), got {qs.shape}")
+        theta = self._theta0 + self._revolute_f * qs  # (m, n)
+        A = np.broadcast_to(self._A, (qs.shape[0], self.n, 4, 4)).copy()
+        A[:, :, :2, :] = np.cos(theta)[..., None, None] * self._P + np.sin(theta)[..., None, None] * self._Q
+        A[:, :, 2, 3] = self._d0 + self._prismatic_f * qs
+        return A
+
     def fk_many(self, qs: ArrayLike) -> NDArray[np.float64]:
         """(m, 4, 4) world_T_tool for each row of qs (m, n), vectorised over the rows.
 
         For traces of sampled trajectories (TCP paths, recordings) instead of m calls of fk.
         """
-        qs = np.asarray(qs, dtype=float)
-        if qs.ndim != 2 or qs.shape[1] != self.n:
-            raise ValueError(f"{self.name}: qs must have shape (m, {self.n}), got {qs.shape}")
-        m = qs.shape[0]
-        theta = self._theta0 + self._revolute_f * qs  # (m, n)
-        A = np.broadcast_to(self._A, (m, self.n, 4, 4)).copy()
-        A[:, :, :2, :] = np.cos(theta)[..., None, None] * self._P + np.sin(theta)[..., None, None] * self._Q
-        A[:, :, 2, 3] = self._d0 + self._prismatic_f * qs
-        T = np.broadcast_to(self.base, (m, 4, 4)).copy()
+        A = self._links_many(qs)
+        T = np.broadcast_to(self.base, (A.shape[0], 4, 4)).copy()
         for i in range(self.n):
             T = T @ A[:, i]
         return T @ self.tool
+
+    def fk_all_many(self, qs: ArrayLike) -> NDArray[np.float64]:
+        """(m, n+1, 4, 4) world_T_frame_i, i = 0..n, for each row of qs (m, n) (no tool)."""
+        A = self._links_many(qs)
+        frames = np.empty((A.shape[0], self.n + 1, 4, 4))
+        frames[:, 0] = self.base
+        for i in range(self.n):
+            np.matmul(frames[:, i], A[:, i], out=frames[:, i + 1])
+        return frames
 
     def fk_jacobian(self, q: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """(world_T_tool, J) from one pass over the chain; see `jacobian`."""
@@ -278,6 +338,44 @@ class DHRobot:
     def is_singular(self, q: ArrayLike, threshold: float = SINGULAR_THRESHOLD) -> bool:
         """True when `singularity_measure(q)` < threshold (default SINGULAR_THRESHOLD)."""
         return self.singularity_measure(q) < threshold
+
+    # ----------------------------------------------------------------------------- dynamics
+    def rne(
+        self,
+        q: ArrayLike,
+        qd: ArrayLike,
+        qdd: ArrayLike,
+        gravity: ArrayLike = (0.0, 0.0, -9.81),
+        payload: Payload | None = None,
+    ) -> NDArray[np.float64]:
+        """Joint torques (N m; N for prismatic joints), (n,), by recursive Newton-Euler.
+
+        tau = D(q) qdd + h(q, qd) + c(q) for the links' m, r, I; gravity is the gravitational
+        acceleration (m/s^2) in the base frame (the frame `base` is given in); payload is a
+        rigid body at the tool. Rows of (m, n) arrays give (m, n) torques; see newton_euler.
+        """
+        from cell.kinematics.newton_euler import rne
+
+        return rne(self, q, qd, qdd, gravity, payload)
+
+    def inertia(self, q: ArrayLike, payload: Payload | None = None) -> NDArray[np.float64]:
+        """Joint-space mass matrix D(q), (n, n), kg m^2 (kg for prismatic rows and columns)."""
+        from cell.kinematics.newton_euler import inertia
+
+        return inertia(self, q, payload)
+
+    def gravload(
+        self, q: ArrayLike, gravity: ArrayLike = (0.0, 0.0, -9.81), payload: Payload | None = None
+    ) -> NDArray[np.float64]:
+        """Gravity torques c(q), (n,): what holds the arm still at q."""
+        zero = np.zeros(self.n)
+        return self.rne(q, zero, zero, gravity, payload)
+
+    def coriolis_centrifugal(
+        self, q: ArrayLike, qd: ArrayLike, payload: Payload | None = None
+    ) -> NDArray[np.float64]:
+        """Coriolis and centrifugal torques h(q, qd), (n,) (no gravity, no acceleration)."""
+        return self.rne(q, qd, np.zeros(self.n), (0.0, 0.0, 0.0), payload)
 
     # ----------------------------------------------------------------------------- inverse
     def ik(self, T: ArrayLike, q_near: ArrayLike | None = None) -> list[NDArray[np.float64]]:

@@ -16,6 +16,7 @@ from typing import Any
 
 from cell.analytic import analytic_cycle
 from cell.fault_report import faults_section
+from cell.payload_report import payload_section
 from cell.report.production import production_section, scrapped_parts
 from cell.sim.parts import Ledger
 from cell.sim.safety_io import disabled_safety_section
@@ -64,6 +65,13 @@ def safety_section(cell: Any, sim_time_s: float, parts_completed: int) -> dict[s
     return cell.safety.report(sim_time_s, parts_completed)
 
 
+def _payload(cell: Any) -> dict[str, Any]:
+    """The `payload` section: the payload check's findings on the moves the robot ran."""
+    check = cell.payload_check
+    return payload_section(cell.robot.load_log, check.payload if check else None,
+                           check.rated if check else [])
+
+
 def make_report(cell: Any, wall_time_s: float) -> dict[str, Any]:
     """The report of a cell that has run (cell.runner.Cell), with every section."""
     sim_t = cell.sim.t
@@ -73,7 +81,8 @@ def make_report(cell: Any, wall_time_s: float) -> dict[str, Any]:
     extra = {**_simulation_section(cell),
              "timeline": timeline_intervals(cell),
              "safety": safety_section(cell, sim_t, ledger.counts()["parts_completed"]),
-             "faults": faults_section(cell)}
+             "faults": faults_section(cell),
+             "payload": _payload(cell)}
     return build_report(scenario=cell.scenario.name, ledger=ledger, sim_time_s=sim_t,
                         wall_time_s=wall_time_s, utilization=cell.controllers.utilization(sim_t),
                         interlock_waits_s=cell.controllers.interlock_waits_s(),
