@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import pytest
-from report_contract import UTILIZATION_KEYS, contract_problems
+from report_contract import UTILIZATION_KEYS, contract_problems, schema_problems
 
 from cell.build.assemble import part_half_extents
 from cell.runner import Cell, build_cell, run_cell, scenario_with
@@ -183,9 +183,9 @@ def _hidden_robot_time(run: Run) -> float:
     gripper actions in it (close A at the conveyor, open B on the pallet). Averaged over the
     slots of the steady cycles measured (parts 1..3 go to slots 1..3)."""
     rc, sc = run.cell.robot, run.cell.scenario
-    q_door = run.cell.program.points["mc_approach@gA"]
+    q_door = run.cell.program.points["mc_approach.mc1@gA"]
     motion = [sum(rc.plan_sequence([f"place.{k}", f"place_retract.{k}", "pick", "pick_retract",
-                                    "wait_machine"], q_door)) for k in range(1, DOUBLE_PARTS)]
+                                    "wait_machine.mc1"], q_door)) for k in range(1, DOUBLE_PARTS)]
     open_s = 0.10   # fingers to the open limit, models/gripper_parallel/README.md
     return float(np.mean(motion)) + sc.gripper.close_time_s + open_s
 
@@ -206,6 +206,7 @@ def test_double_gripper_cycle_is_shorter_by_the_robot_time_the_swap_hides(single
 def test_the_report_keeps_the_json_contract(which: str, request) -> None:
     report = request.getfixturevalue(which).report
     assert contract_problems(report) == []
+    assert schema_problems(report) == []
     assert json.loads(json.dumps(report)) == report
     assert set(report["utilization"]) == {"r1", "mc1", "cv1"}
     for row in report["utilization"].values():   # the four categories split the whole run

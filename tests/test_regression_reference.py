@@ -3,10 +3,14 @@
 tests/regression/reference.json.gz holds, per scenario, the events, part counts, cycle times and
 the whole signal log of a capped run (tests/regression/record.py) made with the code as it was
 before the plant was split into device blocks. The cell must reproduce it: the same signal
-changes at the same times, the same events, the same counts and cycle times. The one exception is
-the vacuum cup, whose grasp now waits for its vacuum switch (cell.sim.blocks.gripper): there every
-grasp comes later by the build-up time, -tau ln(1 - f) rounded up to the PLC scan (tau and f read
-from the model file), the cycle by two of those, and nothing else changes in kind or count.
+changes at the same times, the same events, the same counts and cycle times.
+
+Two changes are by design. A cell with one machining centre names its machine jobs as a cell with
+several does (`load` became `load.mc1`), so the reference's job names are renamed before the
+comparison (`_renamed`). The vacuum cup's grasp now waits for its vacuum switch
+(cell.sim.blocks.gripper): there every grasp comes later by the build-up time, -tau ln(1 - f)
+rounded up to the PLC scan (tau and f read from the model file), the cycle by two of those, and
+nothing else changes in kind or count. Nothing else changes.
 """
 
 from __future__ import annotations
@@ -30,6 +34,16 @@ with gzip.open(HERE / "reference.json.gz", "rt") as _f:
 VACUUM_SWITCH = {"robot_centred_vacuum": "r1.gA"}
 MODELS_DIR = Path(__file__).resolve().parents[1] / "models"
 
+# The machine jobs that took their machine's name in one-machine cells.
+MACHINE_JOBS = ("wait_machine", "load", "load_retract", "unload", "unload_retract")
+
+
+def _renamed(ref: dict) -> dict:
+    """The reference run with one-machine job names as they are now (`load` -> `load.mc1`)."""
+    changes = [[t, n, f"{v}.mc1" if n == "r1.job" and v in MACHINE_JOBS else v]
+               for t, n, v in ref["changes"]]
+    return {**ref, "changes": changes}
+
 
 def _same_number(a, b) -> bool:
     if isinstance(a, float) or isinstance(b, float):
@@ -40,7 +54,7 @@ def _same_number(a, b) -> bool:
 @pytest.fixture(scope="module", params=sorted(set(REFERENCE) - set(VACUUM_SWITCH)))
 def pair(request):
     name = request.param
-    return name, REFERENCE[name], json.loads(json.dumps(record(name)))
+    return name, _renamed(REFERENCE[name]), json.loads(json.dumps(record(name)))
 
 
 def test_same_counts_and_cycle_times(pair):
@@ -89,7 +103,7 @@ def test_the_vacuum_switch_delays_each_grasp_by_the_build_up_and_changes_nothing
 
     from cell.scenario import load
 
-    ref, now = REFERENCE[name], json.loads(json.dumps(record(name)))
+    ref, now = _renamed(REFERENCE[name]), json.loads(json.dumps(record(name)))
     model = mujoco.MjModel.from_xml_path(str(MODELS_DIR / "gripper_vacuum" / "gripper_vacuum.xml"))
     tau = float(model.numeric("vacuum_tau_s").data[0])
     fraction = float(model.numeric("vacuum_switch_fraction").data[0])
