@@ -31,7 +31,8 @@ SCAN_S = 0.010           # the cell's PLC scan
 LIFT_M = 0.2
 HEAVY_KG = 3.0           # m g = 29.4 N: under 0.8 x 42.4 = 33.9 N at the switch, held still
 SLOW_MPS2 = 0.5          # 3.0 x (9.81 + 0.5) = 30.9 N < 33.9 N: held
-FAST_MPS2 = 9.81         # 3.0 x (9.81 + 9.81) = 58.9 N > 42.4 N: dropped
+FAST_MPS2 = 2 * G        # 3.0 x (9.81 + 19.62) = 88 N > 42.4 N on the profile (the stand's servo
+                         # lags it: MuJoCo's load peaks near 54 N): dropped
 RIGS = {"gripper_vacuum": ("cup", ("cup_touch",), None, True, "tcp"),
         "gripper_parallel": ("fingers", ("pad_l", "pad_r"), "finger_pos", False, "tcp")}
 

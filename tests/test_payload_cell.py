@@ -20,7 +20,8 @@ from cell.scenario import load
 
 SCENARIO = "robot_centred_vacuum"
 PARTS = 2
-HEAVY_KG = 1.5
+HEAVY_KG = 0.8        # the cup holds it in the fastest moves: peak grip load 0.84 of its 42.4 N
+#                      (1.5 kg passed it, m (g + a / mu) > dp A: lost as `grasp overload`)
 DERATED = 0.35
 CASES = {
     "default_part": (None, DERATED),

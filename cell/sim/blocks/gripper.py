@@ -9,7 +9,11 @@ the part at once (a valve). Grasp sensing:
   contact with it); from then the vacuum builds up, dp(t) = dp_full (1 - exp(-t / tau)), and the
   vacuum switch closes at its set point (cell.sim.blocks.grip_hold: numbers from the model file).
 Every scan a weld is on, its holding limit is checked: the force MuJoCo's constraints make the
-gripper exert on the part against the gripper's capacity (grip_hold). An overloaded grasp, like
+gripper exert on the part, averaged over the last `HOLD_WINDOW_S`, against the gripper's capacity
+(grip_hold). The average, because the soft weld and pad or lip contacts make a held part buzz
+from scan to scan (measured: +-8 N about the mean on a 1.5 kg part on the cup in a fast move),
+where a real grip gives way only to a load that lasts (air has to flow under a lifted lip, a
+part to slide along the pads). An overloaded grasp, like
 air loss (cell.sim.faults), takes the grip force away whatever the valve (the fingers open, the
 cup vents) until the close command is withdrawn: the part falls under physics, is dropped in
 transfer and goes out as scrap (`grasp overload`). `read` gives `<robot>.<tool>.grasp_ok` and
@@ -19,6 +23,7 @@ transfer and goes out as scrap (`grasp overload`). `read` gives `<robot>.<tool>.
 
 from __future__ import annotations
 
+from collections import deque
 from typing import Any, Protocol
 
 import mujoco
@@ -34,6 +39,7 @@ from cell.sim.parts import Part
 PAD_FORCE_MIN_N = 3.0          # grasp sensed: both pads pressed at least this hard
 CUP_FORCE_MIN_N = 1.0          # vacuum ok: the cup face pressed on the part
 FINGER_OPEN_TOL_M = 0.002      # gripper "open" switch: within 2 mm of the open limit
+HOLD_WINDOW_S = 0.05           # the grip load is judged over this window (module docstring)
 OVERLOAD_REASON = "grasp overload"
 AIR_LOSS_REASON = "air loss"
 
@@ -71,6 +77,7 @@ class GripperIO(DeviceIO):
         self.robot, self.tool, self.m, self.d, self.parts = robot, tool, model, data, parts
         self.name = f"{robot}.{tool.name}"
         self.close_time_s = float(close_time_s)
+        self._window = 1                       # scans in HOLD_WINDOW_S (set at the first write)
         self._part_bodies = part_bodies
         self._part_geoms = [int(g) for g in part_geoms]
         self._part_of_geom = {g: i for i, g in enumerate(self._part_geoms)}
@@ -83,7 +90,8 @@ class GripperIO(DeviceIO):
         self.air_ok = True
         self.sealed_at: float | None = None   # when the cup sealed on a part (vacuum), s
         self.vacuum_pa = 0.0                   # vacuum built up in the cup, Pa
-        self.load_n = 0.0                      # last grip load on a held part, N
+        self.load_n = 0.0                      # grip load on a held part, mean over the window, N
+        self._loads: deque[float] = deque()    # the window's loads, N
         self._lost: str | None = None          # why the grip force is gone (overload), if it is
         self.grasps = 0
         self.overloads = 0
@@ -119,6 +127,7 @@ class GripperIO(DeviceIO):
         """Ramp the gripper command; weld a part once the grasp is sensed, check its holding
         limit while held, release on open."""
         close = bool(image[self._close_sig])
+        self._window = max(1, round(HOLD_WINDOW_S / scan_s))
         if not close:
             self._lost = None
         tool = self.tool
@@ -139,6 +148,7 @@ class GripperIO(DeviceIO):
                 part = self._sensed_part()
             if part is not None:
                 self._weld(part)
+                self._loads.clear()
                 self.held = part
                 self.grasps += 1
                 self.parts.picked(part, tool.name)
@@ -173,7 +183,11 @@ class GripperIO(DeviceIO):
         force = grip_force_w(self.m, self.d, int(tool.welds[part.body]),
                              self._part_dofs[part.body], self._part_geoms[part.body],
                              self._pad_mask)
-        load = self.rating.load_n(force, self.d.site_xmat[tool.tcp_site])
+        loads = self._loads
+        loads.append(self.rating.load_n(force, self.d.site_xmat[tool.tcp_site]))
+        if len(loads) > self._window:
+            loads.popleft()
+        load = sum(loads) / len(loads)
         capacity = self.rating.capacity_n(self.vacuum_pa)
         self.load_n = load
         if capacity > 0.0:
