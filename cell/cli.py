@@ -1,4 +1,4 @@
-"""The `workcell` command line: run, sweep, check, sequence, replay, robot demo.
+"""The `workcell` command line: run, sweep, check, sequence, replay, robot demo|precision|calibrate.
 
 Every `CellError` becomes one line on stderr and exit code 2; no traceback reaches the user for
 bad input.
@@ -68,6 +68,19 @@ def _parser() -> argparse.ArgumentParser:
     robot_sub = robot.add_subparsers(dest="robot_command", required=True, metavar="ROBOT_COMMAND")
     demo = robot_sub.add_parser("demo", help="move arm6 through a taught program and print it")
     demo.add_argument("--motion", choices=("slew", "joint", "linear"), default="joint")
+    prec = robot_sub.add_parser("precision", help="control and spatial resolution of arm6, and "
+                                "its ISO 9283 pose accuracy AP and repeatability RP")
+    prec.add_argument("--seed", type=int, default=1, help="seed of the servo's noise (default 1)")
+    prec.add_argument("--cycles", type=int, default=30, help="cycles of the pose test (default 30)")
+    prec.add_argument("--json", metavar="PATH|-", help="write the figures as JSON ('-' for stdout)")
+    cal = robot_sub.add_parser("calibrate", help="identify arm6's DH errors from tracker "
+                               "measurements; AP before and after")
+    cal.add_argument("--seed", type=int, default=1, help="seed of configurations and noise (default 1)")
+    cal.add_argument("--poses", type=int, default=50, metavar="L",
+                     help="measured configurations (default 50)")
+    cal.add_argument("--noise-mm", type=float, default=0.02, metavar="S",
+                     help="tracker noise per axis, mm (default 0.02)")
+    cal.add_argument("--json", metavar="PATH|-", help="write the figures as JSON ('-' for stdout)")
     return p
 
 
@@ -104,10 +117,38 @@ def _dispatch(args: argparse.Namespace) -> int:
         replay(Path(args.path), web=args.web, port=args.port)
         return 0
     if args.command == "robot":
-        from cell.demo import robot_demo
-        print(robot_demo(args.motion))
-        return 0
+        return _robot(args)
     raise AssertionError(args.command)
+
+
+def _robot(args: argparse.Namespace) -> int:
+    if args.robot_command == "precision":
+        from cell.precision.precision_report import format_precision, precision_report
+        report = precision_report(seed=args.seed, cycles=args.cycles)
+        _print_report(report, format_precision(report), args.json)
+        return 0
+    if args.robot_command == "calibrate":
+        from cell.precision.calibration_report import calibration_report, format_calibration
+        report = calibration_report(seed=args.seed, poses=args.poses, noise_mm=args.noise_mm)
+        _print_report(report, format_calibration(report), args.json)
+        return 0
+    from cell.demo import robot_demo
+    print(robot_demo(args.motion))
+    return 0
+
+
+def _print_report(report: dict, text: str, json_path: str | None) -> None:
+    """The text to stdout, or the JSON to stdout with '-'; also the JSON to a file when given."""
+    if json_path == "-":
+        json.dump(report, sys.stdout, indent=2)
+        print()
+        return
+    print(text)
+    if json_path:
+        try:
+            Path(json_path).write_text(json.dumps(report, indent=2))
+        except OSError as exc:
+            raise CellError(f"{json_path}: cannot write the JSON report: {exc.strerror}") from None
 
 
 def _check_run_values(parts: int | None, duration: float | None, seed: int | None) -> None:
