@@ -64,7 +64,8 @@ def measure(real: RealRobot, qs: ArrayLike, noise_m: float,
     return counts, positions + rng.standard_normal(positions.shape) * noise_m
 
 
-def expected_ap_m(result: Identification, robot: DHRobot, qs: ArrayLike, q_poses: ArrayLike) -> NDArray[np.float64]:
+def expected_ap_m(result: Identification, robot: DHRobot, qs: ArrayLike,
+                  q_poses: ArrayLike) -> NDArray[np.float64]:
     """sigma_k at each pose's joints q_poses (k, n) after identifying from measurements at qs."""
     keep = result.identifiable.ravel()
     phi = stacked_jacobian(robot, qs)[:, keep]

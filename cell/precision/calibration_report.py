@@ -46,8 +46,8 @@ def calibration_report(seed: int = 1, poses: int = DEFAULT_POSES, noise_mm: floa
     if seed < 0:
         raise CellError(f"robot calibrate: --seed: expected a whole number >= 0, got {seed}")
     if not math.isfinite(noise_mm) or not 0.0 <= noise_mm <= MAX_NOISE_MM:
-        raise CellError(f"robot calibrate: --noise-mm: expected a standard deviation in [0, {MAX_NOISE_MM:g}] "
-                        f"mm, got {noise_mm}")
+        raise CellError(f"robot calibrate: --noise-mm: expected a standard deviation in "
+                        f"[0, {MAX_NOISE_MM:g}] mm, got {noise_mm}")
     setup = arm6_precision_setup(spec_path)
     n = setup.nominal.n
     least = -(-4 * n // 3)   # 3 equations per position for 4 n parameters

@@ -62,10 +62,12 @@ def setup_json(setup: PrecisionSetup) -> dict[str, Any]:
             "dh_error_seed": spec.dh_error_seed, "dh_error": dh_error_json(setup.dh_error)}
 
 
-def precision_report(seed: int = 1, cycles: int = CYCLES, spec_path: Path | str | None = None) -> dict[str, Any]:
+def precision_report(seed: int = 1, cycles: int = CYCLES,
+                     spec_path: Path | str | None = None) -> dict[str, Any]:
     """Resolution, and the ISO 9283 pose test of the robot as built (seed: the servo's noise)."""
     if not 2 <= cycles <= MAX_CYCLES:
-        raise CellError(f"robot precision: --cycles: expected a whole number in [2, {MAX_CYCLES}], got {cycles}")
+        raise CellError(f"robot precision: --cycles: expected a whole number in [2, {MAX_CYCLES}], "
+                        f"got {cycles}")
     if seed < 0:
         raise CellError(f"robot precision: --seed: expected a whole number >= 0, got {seed}")
     setup = arm6_precision_setup(spec_path)
@@ -78,7 +80,8 @@ def precision_report(seed: int = 1, cycles: int = CYCLES, spec_path: Path | str 
                "control_resolution_urad": float(setup.control_resolution[i] * 1e6),
                "servo_error_counts": float(spec.servo_error_counts[i])} for i in range(setup.nominal.n)]
     return {**setup_json(setup), "seed": seed, "cycles": cycles, "joints": joints,
-            "spatial_resolution": {"flange": _resolution(at_flange), "measuring_point": _resolution(at_point)},
+            "spatial_resolution": {"flange": _resolution(at_flange),
+                                   "measuring_point": _resolution(at_point)},
             "poses": [pose_json(name, setup.poses[k, :3, 3], test.poses[k])
                       for k, name in enumerate(POSE_NAMES)]}
 
@@ -86,8 +89,8 @@ def precision_report(seed: int = 1, cycles: int = CYCLES, spec_path: Path | str 
 def format_dh_error(rows: list[dict[str, Any]]) -> list[str]:
     """Lines of the DH error table."""
     lines = [f"{'link':<6}{'d mm':>9}{'a mm':>9}{'alpha deg':>11}{'offset deg':>12}"]
-    lines += [f"{r['link']:<6}{r['d_mm']:>9.4f}{r['a_mm']:>9.4f}{r['alpha_deg']:>11.4f}{r['offset_deg']:>12.4f}"
-              for r in rows]
+    lines += [f"{r['link']:<6}{r['d_mm']:>9.4f}{r['a_mm']:>9.4f}{r['alpha_deg']:>11.4f}"
+              f"{r['offset_deg']:>12.4f}" for r in rows]
     return lines
 
 
@@ -123,5 +126,6 @@ def format_precision(report: dict[str, Any]) -> str:
         a, b, c = p["ap_abc_deg"]
         ra, rb, rc = p["rp_abc_deg"]
         lines.append(f"{p['pose']:<5}{x:>8.3f}{y:>8.3f}{z:>8.3f}{p['ap_mm']:>9.4f}{ax:>9.4f}{ay:>9.4f}"
-                     f"{az:>9.4f}{p['rp_mm']:>9.4f}{a:>10.4f}{b:>9.4f}{c:>9.4f}{ra:>10.4f}{rb:>9.4f}{rc:>9.4f}")
+                     f"{az:>9.4f}{p['rp_mm']:>9.4f}{a:>10.4f}{b:>9.4f}{c:>9.4f}"
+                     f"{ra:>10.4f}{rb:>9.4f}{rc:>9.4f}")
     return "\n".join(lines)
