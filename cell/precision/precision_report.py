@@ -24,7 +24,7 @@ _MM = 1000.0
 
 
 def _resolution(sr: SpatialResolution) -> dict[str, Any]:
-    return {"q_extended_deg": np.degrees(sr.q_extended).round(3).tolist(),
+    return {"q_extended_deg": (np.degrees(sr.q_extended).round(3) + 0.0).tolist(),
             "lever_m": sr.lever_m.round(6).tolist(),
             "tcp_increment_mm": (sr.control_increment_m * _MM).tolist(),
             "control_part_mm": sr.control_part_m * _MM,
