@@ -25,11 +25,11 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from cell.paths import MODELS_DIR, model_path
 from cell.recording import Recorder
 
-ROOT = Path(__file__).resolve().parents[1]
-SCENE = ROOT / "models" / "arm6" / "scene.xml"
-DEFAULT_JSON = ROOT / "bench" / "results" / "bench_recording.json"
+SCENE = model_path("arm6", "scene.xml")
+DEFAULT_JSON = Path(__file__).resolve().parent / "results" / "bench_recording.json"
 SIM_S = 60.0            # issue 5 bench: 60 s of simulated time
 RATE_HZ = 30.0          # issue 5: default frame rate
 TARGET_PERIOD_S = 0.5   # a new random servo target twice a second
@@ -109,7 +109,7 @@ def main() -> None:
     per_frame_us = c / frames * 1e6
     direct = (b + f + c) / b
     result = {
-        "bench": "recording", "scene": str(SCENE.relative_to(ROOT)), "sim_s": args.sim_s,
+        "bench": "recording", "scene": str(SCENE.relative_to(MODELS_DIR.parent)), "sim_s": args.sim_s,
         "timestep_s": model.opt.timestep, "rate_hz": RATE_HZ, "frames": frames,
         "moving_bodies": int(np.count_nonzero(model.body_weldid)),
         "repeats": args.repeats, "baseline_wall_s": base, "recorded_wall_s": recorded,

@@ -32,8 +32,8 @@ import mujoco
 from cell.runner import build_cell, make_report, scenario_with
 from cell.scenario import load
 
-ROOT = Path(__file__).resolve().parents[1]
-DEFAULT_JSON = ROOT / "bench" / "results" / "bench_recording_cell.json"
+BENCH_DIR = Path(__file__).resolve().parent
+DEFAULT_JSON = BENCH_DIR / "results" / "bench_recording_cell.json"
 PARTS = 10              # the brief: the default scenario, 10 parts
 CHUNK_S = 1.0           # simulated seconds per alternation (cell.runner.run_cell's chunk)
 TARGET_RATIO = 1.10     # issue 5: recording adds at most 10 % to the wall time
@@ -45,7 +45,7 @@ IMPORT_REPEATS = 3
 def import_cost_s() -> float:
     """Wall time to import the recording (Rerun) after the runner, in a fresh process (min)."""
     runs = [float(subprocess.run([sys.executable, "-c", IMPORT_PROBE], capture_output=True,
-                                 text=True, check=True, cwd=ROOT).stdout.strip())
+                                 text=True, check=True, cwd=BENCH_DIR.parent).stdout.strip())
             for _ in range(IMPORT_REPEATS)]
     return min(runs)
 

@@ -54,7 +54,7 @@ from cell.runner import build_cell, scenario_with
 from cell.scenario import load
 from cell.sweep import sweep
 
-ROOT = Path(__file__).resolve().parents[1]
+BENCH_DIR = Path(__file__).resolve().parent
 SHIFT_S = 28_800.0                     # an 8-hour shift, s (issue 6)
 SCENARIOS = ("robot_centred", "robot_centred_double")
 SWEEP_ARRIVAL_PERIOD_S = 2.0           # faster than any cycle: the belt queue fills
@@ -349,7 +349,7 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     ap.add_argument("--sweep-runs", type=int, default=4)
     ap.add_argument("--sweep-reps", type=int, default=5, help="alternating 1/2-worker timings")
     ap.add_argument("--no-skip", action="store_true", help="run.skip_quiescent = false everywhere")
-    ap.add_argument("--json", type=Path, default=ROOT / "bench" / "results" / "run.json")
+    ap.add_argument("--json", type=Path, default=BENCH_DIR / "results" / "run.json")
     args = ap.parse_args(argv)
     SKIP["off"] = args.no_skip
     whole = args.shift or args.slice_s is None

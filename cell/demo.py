@@ -15,7 +15,6 @@ position error against the taught point.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -24,11 +23,12 @@ from cell.errors import CellError
 from cell.kinematics import arm6_robot
 from cell.kinematics.arm6 import load_arm6
 from cell.kinematics.transforms import rotx, trans
+from cell.paths import MODELS_DIR, model_path
 from cell.signals import SignalImage
 from controllers.robot import RobotController
 from controllers.robot_jobs import MOVE_KINDS, Job, Move
 
-SCENE = Path(__file__).resolve().parents[1] / "models" / "arm6" / "scene.xml"
+SCENE = model_path("arm6", "scene.xml")
 SCAN_S = 0.010          # PLC scan, s (the scenario default)
 PATH_RATE_HZ = 250.0    # robot path-update rate, Hz (issue 2 default)
 TCP_SPEED_MPS = 1.0     # straight-line TCP speed limit, m/s (scenario default)
@@ -129,7 +129,7 @@ def robot_demo(motion: str = "joint") -> str:
     """Run the demo program and describe each move (see the module docstring)."""
     results, t_end = run_demo(motion)
     program = " -> ".join(("home", *PROGRAM))
-    lines = [f"arm6 ({SCENE.relative_to(SCENE.parents[2])}): program {program}, {motion} moves, "
+    lines = [f"arm6 ({SCENE.relative_to(MODELS_DIR.parent)}): program {program}, {motion} moves, "
              f"PLC scan {SCAN_S * 1000:g} ms, path rate {PATH_RATE_HZ:g} Hz",
              f"{'move':<18}{'planned s':>10}{'simulated s':>13}{'planned peak TCP m/s':>22}"
              f"{'measured peak TCP m/s':>23}{'final error mm':>16}"]

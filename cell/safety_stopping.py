@@ -18,11 +18,11 @@ import mujoco
 import numpy as np
 from numpy.typing import ArrayLike
 
-import cell
 from cell.errors import ModelError
+from cell.paths import model_path
 from cell.safety_distance import StoppingTime
 
-ARM6_SCENE: Path = Path(cell.__file__).resolve().parents[1] / "models" / "arm6" / "scene.xml"
+ARM6_SCENE: Path = model_path("arm6", "scene.xml")
 # The standstill threshold of the brief: TCP speed below 1 mm/s counts as stopped, m/s.
 STANDSTILL_MPS = 0.001
 # Standstill must last this long to count (no rebound of the servos afterwards), s.

@@ -15,9 +15,10 @@ import numpy as np
 import pytest
 
 from cell.kinematics import arm6_robot
+from cell.paths import MODELS_DIR
 from cell.trajectory import cubic_coefficients
 
-ARM6_DIR: Path = Path(__file__).resolve().parents[1] / "models" / "arm6"
+ARM6_DIR: Path = MODELS_DIR / "arm6"
 N_JOINTS = 6
 FK_TOL_M = 1e-9  # issue 2: "FK from the DH table equals MuJoCo's flange site pose to 1e-9 m"
 ROT_TOL = 1e-9  # rotation matrix entries, same bound

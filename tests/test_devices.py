@@ -15,7 +15,8 @@ import mujoco
 import numpy as np
 import pytest
 
-MODELS_DIR: Path = Path(__file__).resolve().parents[1] / "models"
+from cell.paths import MODELS_DIR
+
 DEVICES: tuple[str, ...] = ("conveyor", "machining_centre", "pallet", "gripper_parallel",
                             "gripper_vacuum", "gripper_double")
 ROOT_BODY: dict[str, str] = {"conveyor": "conveyor", "machining_centre": "machining_centre",

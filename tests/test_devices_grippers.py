@@ -8,13 +8,12 @@ m (g + a) < F = dp A (42.4 N) and loses it above; touch reads F - m g while hang
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import mujoco
 import numpy as np
 import pytest
 
-MODELS_DIR: Path = Path(__file__).resolve().parents[1] / "models"
+from cell.paths import MODELS_DIR
+
 PREFIX = "gA/"
 GRIP_FORCE_N = 60.0              # gripper_parallel.xml: forcerange of `fingers`
 CUP_FORCE_N = 42.4               # gripper_vacuum.xml: adhesion gain, 60 kPa x pi (0.015 m)^2

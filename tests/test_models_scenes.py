@@ -14,7 +14,8 @@ import mujoco
 import numpy as np
 import pytest
 
-MODELS_DIR: Path = Path(__file__).resolve().parents[1] / "models"
+from cell.paths import MODELS_DIR
+
 SCENES: list[Path] = sorted(MODELS_DIR.glob("**/scene.xml"))
 
 SIM_TIME_S = 1.0  # issue 2: "steps it 1 s under random in-range controls"

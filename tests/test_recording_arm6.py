@@ -14,10 +14,11 @@ import numpy as np
 import pytest
 
 from cell.errors import RecordingError
+from cell.paths import MODELS_DIR
 from cell.recording import Recorder
 from cell.recording.readback import read_recording
 
-SCENE = Path(__file__).resolve().parents[1] / "models" / "arm6" / "scene.xml"
+SCENE = MODELS_DIR / "arm6" / "scene.xml"
 DURATION_S = 1.0
 RATE_HZ = 30.0
 TARGET_PERIOD_S = 0.25     # a new random servo target every quarter second

@@ -3,8 +3,6 @@ onto the floor mat in MuJoCo; the controller's state follows the sensed beams an
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import mujoco
 import numpy as np
 import pytest
@@ -12,10 +10,11 @@ import pytest
 from cell.devices.floor_mat import FloorMatGeometry, add_floor_mat, mat_pressed
 from cell.devices.light_curtain import LightCurtainGeometry, add_light_curtain, curtain_clear
 from cell.devices.operator import SERVO_ACTUATORS, OperatorPath
+from cell.paths import MODELS_DIR
 from cell.signals import SignalImage
 from controllers.safety import NORMAL, PROTECTIVE, REDUCED, SafetyController
 
-MODELS = Path(__file__).resolve().parents[1] / "models"
+MODELS = MODELS_DIR
 SCAN_S = 0.01
 CURTAIN = LightCurtainGeometry(width_m=1.0, height_m=1.5, resolution_mm=30.0)
 CURTAIN_X = -1.0  # the curtain's plane

@@ -4,7 +4,6 @@ position check; the count of broken beams matches the body's extent over the res
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -17,8 +16,9 @@ from cell.devices.light_curtain import (
     broken_beams,
     curtain_clear,
 )
+from cell.paths import MODELS_DIR
 
-MODELS = Path(__file__).resolve().parents[1] / "models"
+MODELS = MODELS_DIR
 DEFAULT = LightCurtainGeometry()
 # The curtain is placed turned 90 degrees about z at (2, 1): beams then run along world -x.
 CURTAIN_POS = (2.0, 1.0, 0.0)

@@ -2,15 +2,14 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import mujoco
 import numpy as np
 import pytest
 
 from cell.devices.floor_mat import MAT_PRESSED_N, FloorMatGeometry, add_floor_mat, mat_pressed
+from cell.paths import MODELS_DIR
 
-MODELS = Path(__file__).resolve().parents[1] / "models"
+MODELS = MODELS_DIR
 G = 9.81
 OPERATOR_KG = 75.0
 MAT_AT = (1.0, 0.0, 0.0)

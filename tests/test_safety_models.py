@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from collections.abc import Callable
-from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -14,8 +13,9 @@ from cell.devices.fence import FenceGeometry, build_fence
 from cell.devices.floor_mat import FloorMatGeometry, build_floor_mat
 from cell.devices.light_curtain import LightCurtainGeometry, build_light_curtain
 from cell.errors import ScenarioError
+from cell.paths import MODELS_DIR
 
-MODELS = Path(__file__).resolve().parents[1] / "models"
+MODELS = MODELS_DIR
 BUILDERS: dict[str, Callable[[], mujoco.MjSpec]] = {
     "light_curtain": build_light_curtain,
     "floor_mat": build_floor_mat,

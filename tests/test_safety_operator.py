@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -11,8 +10,9 @@ import pytest
 
 from cell.devices.operator import SERVO_ACTUATORS, WALKING_SPEED_MPS, OperatorPath
 from cell.errors import ScenarioError
+from cell.paths import MODELS_DIR
 
-MODELS = Path(__file__).resolve().parents[1] / "models"
+MODELS = MODELS_DIR
 # walk 3 m east, stay 4 s at the station, 4 m north, stay 2 s, leave 5 m west
 DWELL = [(0.0, 0.0, 1.0), (3.0, 0.0, 4.0), (3.0, 4.0, 2.0), (-2.0, 4.0, 0.0)]
 # arrival times by hand at 1.6 m/s: 1 + 3/1.6; + 4 + 4/1.6; + 2 + 5/1.6

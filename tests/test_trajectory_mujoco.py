@@ -5,20 +5,19 @@ TCP stays below 250 mm/s."""
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import mujoco
 import numpy as np
 import pytest
 
 from cell.kinematics import arm6_robot
 from cell.kinematics.arm6 import load_arm6
+from cell.paths import MODELS_DIR
 from cell.signals import SignalImage
 from cell.trajectory import joint_move
 from controllers.robot import REDUCED_SPEED_MPS, RobotController
 from controllers.robot_jobs import Job, Move
 
-SCENE = Path(__file__).resolve().parents[1] / "models" / "arm6" / "scene.xml"
+SCENE = MODELS_DIR / "arm6" / "scene.xml"
 ARM = load_arm6()
 ROBOT = arm6_robot()
 SERVO_DT = 0.004      # 250 Hz path-update rate

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import functools
 from dataclasses import dataclass
-from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -23,9 +22,9 @@ from cell.build.safety_layout import add_safety
 from cell.devices import attach_device
 from cell.devices.fence import POST_SIDE_M as FENCE_POST_M
 from cell.errors import ModelError, ScenarioError
+from cell.paths import MODELS_DIR
 from cell.scenario import Scenario
 
-MODELS_DIR = Path(__file__).resolve().parents[2] / "models"
 
 PEDESTAL_HALF_XY_M = 0.16        # robot pedestal footprint, chosen: wider than the arm6 base
 PARK_ORIGIN_XY_M = (-2.5, 2.5)   # the parts store, outside every layout's reach

@@ -17,11 +17,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-import cell
 from cell.errors import ModelError
 from cell.kinematics.dh import DHLink, DHRobot
+from cell.paths import model_path
 
-DH_TOML: Path = Path(cell.__file__).resolve().parents[1] / "models" / "arm6" / "dh.toml"
+DH_TOML: Path = model_path("arm6", "dh.toml")
 
 # Keys of one [[link]] table of dh.toml; lengths m, angles degrees (the user's edge).
 _LINK_KEYS = ("d", "a", "alpha_deg", "offset_deg", "qlim_deg", "vmax_deg_s", "amax_deg_s2", "torque_nm")

@@ -15,9 +15,9 @@ from pathlib import Path
 from typing import Any
 
 from cell.errors import ScenarioError
+from cell.paths import SCENARIOS_DIR
 from cell.scenario.schema import Scenario
 
-SCENARIOS_DIR = Path(__file__).resolve().parents[2] / "scenarios"
 DEFAULT_SCENARIO = SCENARIOS_DIR / "robot_centred.toml"
 
 
