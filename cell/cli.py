@@ -62,7 +62,9 @@ def _parser() -> argparse.ArgumentParser:
     rep = sub.add_parser("replay", help="open a Rerun recording in the viewer")
     rep.add_argument("path")
     rep.add_argument("--web", action="store_true", help="serve the web viewer on 127.0.0.1")
-    rep.add_argument("--port", type=int, default=9090)
+    rep.add_argument("--port", type=int, default=9090, help="web viewer port (default 9090)")
+    rep.add_argument("--grpc-port", type=int, default=9876,
+                     help="port of the viewer's gRPC proxy (default 9876)")
 
     robot = sub.add_parser("robot", help="the robot alone")
     robot_sub = robot.add_subparsers(dest="robot_command", required=True, metavar="ROBOT_COMMAND")
@@ -101,7 +103,7 @@ def _dispatch(args: argparse.Namespace) -> int:
         return 0
     if args.command == "replay":
         from cell.recording.replay import replay
-        replay(Path(args.path), web=args.web, port=args.port)
+        replay(Path(args.path), web=args.web, port=args.port, grpc_port=args.grpc_port)
         return 0
     if args.command == "robot":
         from cell.demo import robot_demo

@@ -3,7 +3,12 @@
 from __future__ import annotations
 
 import io
+import os
+import signal
 import socket
+import subprocess
+import sys
+import time
 import urllib.request
 from pathlib import Path
 
@@ -13,6 +18,9 @@ import pytest
 from cell.errors import CellError, RecordingError
 from cell.recording import Recorder
 from cell.recording.replay import LOCALHOST, has_display, port_in_use, replay, web_address
+
+LISTEN_TIMEOUT_S = 30.0   # the viewer listens within about a second; a loaded machine is slower
+STOP_TIMEOUT_S = 15.0     # the command stops its viewer (terminate, up to 5 s, then kill)
 
 SCENE_XML = """
 <mujoco><worldbody><geom type="plane" size="1 1 0.1"/>
@@ -110,3 +118,51 @@ def test_web_port_in_use_is_reported(rrd: Path) -> None:
         port = busy.getsockname()[1]
         with pytest.raises(RecordingError, match=f"port {port}"):
             replay(rrd, web=True, port=port, grpc_port=free_port(), wait=False)
+
+
+def _descendants(pid: int) -> set[int]:
+    """Every process below `pid`, read from /proc (Linux)."""
+    found: set[int] = set()
+    for task in Path(f"/proc/{pid}/task").glob("*"):
+        children = (task / "children").read_text().split() if (task / "children").exists() else []
+        for child in map(int, children):
+            found |= {child} | _descendants(child)
+    return found
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    return True
+
+
+@pytest.mark.skipif(not Path("/proc/self/task").is_dir(), reason="reads child processes from /proc")
+@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGHUP, signal.SIGINT],
+                         ids=lambda s: signal.Signals(s).name)
+def test_stopping_the_command_stops_the_viewer(rrd: Path, signum: int) -> None:
+    """`workcell replay --web` stopped by a signal leaves no viewer and no port behind."""
+    port, grpc_port = free_port(), free_port()
+    command = [sys.executable, "-m", "cell", "replay", str(rrd), "--web", "--port", str(port),
+               "--grpc-port", str(grpc_port)]
+    proc = subprocess.Popen(command, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE)
+    try:
+        deadline = time.monotonic() + LISTEN_TIMEOUT_S
+        while not (port_in_use(port) and port_in_use(grpc_port)):
+            assert proc.poll() is None, proc.stderr.read() if proc.stderr else ""
+            assert time.monotonic() < deadline, "the viewer did not listen"
+            time.sleep(0.05)
+        started = _descendants(proc.pid)
+        assert started, "the viewer is a child process of the command"
+        proc.send_signal(signum)
+        code = proc.wait(timeout=STOP_TIMEOUT_S)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    # Ctrl-C ends as KeyboardInterrupt does in the CLI (exit 130); TERM and HUP as the signal
+    assert code == (130 if signum == signal.SIGINT else -signum)
+    assert not [pid for pid in started if _alive(pid)]
+    assert not port_in_use(port) and not port_in_use(grpc_port)
