@@ -94,6 +94,18 @@ class Recording:
                 classes.extend(_flatten(batch.column("ViewBlueprint:class_identifier")))
         return classes
 
+    def eye_controls(self) -> dict[str, list[float]]:
+        """The 3D view's eye in the default blueprint: `position`, `look_target`, `eye_up` (m)."""
+        eye: dict[str, list[float]] = {}
+        for chunk in self.blueprint_chunks:
+            batch = chunk.to_record_batch()
+            for field_name in ("position", "look_target", "eye_up"):
+                column = f"EyeControls3D:{field_name}"
+                if column in batch.schema.names:
+                    rows = _flatten(batch.column(column))
+                    eye[field_name] = [float(v) for v in rows[-1]]
+        return eye
+
 
 def read_recording(path: str | Path) -> Recording:
     """Load the (first) recording store and the blueprint of an .rrd file."""

@@ -120,6 +120,7 @@ class Recorder:
         self._shapes: dict[int, geometry.GeomShape] = {}
         self._colours: dict[int, tuple[list[float], list[np.ndarray]]] = {}
         self._documents: list[str] = []
+        self._working_area: np.ndarray | None = None
         self._saved = False
         self._path: Path | None = None
         if path is not None:
@@ -185,6 +186,13 @@ class Recorder:
         """Every change (t, name, value) of every signal; each is one row of a step series."""
         self._check_open()
         self._log.signals(changes)
+
+    def frame_working_area(self, points: np.ndarray) -> None:
+        """Optional: open the 3D view on the bounding box of `points` (n x 3, world frame, m)."""
+        xyz = np.asarray(points, dtype=float).reshape(-1, 3)
+        if len(xyz) == 0 or not np.all(np.isfinite(xyz)):
+            raise RecordingError("the working area needs at least one finite point (x, y, z)")
+        self._working_area = xyz
 
     def declare_states(self, controller: str, states: Sequence[str]) -> None:
         """Optional: fix the scalar index of each state of `controller` to the table order."""
@@ -308,7 +316,8 @@ class Recorder:
         self._log.send(self._send)
         hidden = [s.entity for s in self._shapes.values() if s.hidden_by_default]
         blueprint = default_blueprint(robots=sorted(self._robots), devices=self._log.devices,
-                                      hidden_entities=hidden, documents=self._documents)
+                                      hidden_entities=hidden, documents=self._documents,
+                                      working_area=self._working_area)
         try:
             if self._path is None:
                 self._stream.save(str(target), default_blueprint=blueprint)

@@ -87,6 +87,25 @@ def state_machines(items: list[Any], depth: int = STATE_MACHINE_DEPTH) -> list[S
     return found
 
 
+def station_points(cmap: Any) -> np.ndarray:
+    """World positions (m) of the cell's stations, at the model's initial pose.
+
+    The root body of the robot, the conveyor, every machine and the pallet; the conveyor's pick
+    and infeed points, each machine's fixture and approach point, the pallet's slots. The 3D view
+    opens on their bounding box.
+    """
+    m = cmap.model
+    d = mujoco.MjData(m)
+    mujoco.mj_kinematics(m, d)
+    slots = [int(s) for s in cmap.slot_sites]
+    bodies = set(cmap.robot_bodies) | set(cmap.conveyor_bodies) | set(cmap.machine_bodies)
+    bodies |= {int(m.site_bodyid[s]) for s in slots}
+    roots = sorted({int(m.body_rootid[b]) for b in bodies} - {0})
+    sites = [int(cmap.pick_site), int(cmap.infeed_site), *slots]
+    sites += [int(s) for mc in cmap.machines for s in (mc.fixture_site, mc.approach_site)]
+    return np.vstack([d.xpos[roots], d.site_xpos[sites]])
+
+
 class CellRecorder:
     """What the runner and the simulation loop record into; see the module docstring."""
 
@@ -136,6 +155,7 @@ class CellRecorder:
         self._watched = np.array(sorted({int(g) for g in cmap.part_geoms} | set(lamps)),
                                  dtype=np.intp)
         rec.log_static_geometry(changing_colour=lamps)
+        rec.frame_working_area(station_points(cmap))
         self._all_rgba = model.geom_rgba
         self._rgba = np.array(model.geom_rgba[self._watched])
         self._rgba_bytes = model.geom_rgba.tobytes()
