@@ -9,7 +9,6 @@ import mujoco
 import numpy as np
 import pytest
 
-from cell.devices import attach_device
 from cell.devices.light_curtain import (
     LightCurtainGeometry,
     add_light_curtain,
@@ -25,15 +24,11 @@ CURTAIN_POS = (2.0, 1.0, 0.0)
 CURTAIN_QUAT = (math.cos(math.pi / 4), 0.0, 0.0, math.sin(math.pi / 4))
 
 
-def _scene(geometry: LightCurtainGeometry | None, probe: str) -> tuple[mujoco.MjModel, str]:
-    """World with a curtain (from the XML file if geometry is None) and a mocap probe geom."""
+def _scene(geometry: LightCurtainGeometry, probe: str) -> tuple[mujoco.MjModel, str]:
+    """World with a curtain of `geometry` and a mocap probe geom."""
     spec = mujoco.MjSpec()
     spec.compiler.degree = False
-    if geometry is None:
-        child = mujoco.MjSpec.from_file(str(MODELS / "light_curtain" / "light_curtain.xml"))
-        attach_device(spec, child, "lc1/", pos=CURTAIN_POS, quat=CURTAIN_QUAT)
-    else:
-        add_light_curtain(spec, "lc1/", geometry, pos=CURTAIN_POS, quat=CURTAIN_QUAT)
+    add_light_curtain(spec, "lc1/", geometry, pos=CURTAIN_POS, quat=CURTAIN_QUAT)
     body = spec.worldbody.add_body(name="probe", mocap=True, pos=[10.0, 10.0, 0.0])
     if probe == "box":
         body.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.05, 0.05, 0.5])
@@ -53,9 +48,8 @@ def _curtain_point(u: float, z: float) -> list[float]:
     return [CURTAIN_POS[0] - u, CURTAIN_POS[1], z]
 
 
-@pytest.mark.parametrize("source", ["xml", "code"])
-def test_clear_curtain_reads_its_width_on_every_beam(source: str) -> None:
-    m, _ = _scene(None if source == "xml" else DEFAULT, "box")
+def test_clear_curtain_reads_its_width_on_every_beam() -> None:
+    m, _ = _scene(DEFAULT, "box")
     d = mujoco.MjData(m)
     r = _readings(m, d, DEFAULT.n_beams)
     np.testing.assert_allclose(r, DEFAULT.width_m, atol=1e-9)
@@ -67,11 +61,9 @@ BOX_CASES = [tuple(float(v) for v in (RNG.uniform(0.0, 1.3), RNG.uniform(0.05, 0
                                       RNG.uniform(0.15, 0.85))) for _ in range(8)]
 
 
-@pytest.mark.parametrize("source", ["xml", "code"])
 @pytest.mark.parametrize(("z_lo", "height", "u"), BOX_CASES)
-def test_a_box_breaks_exactly_the_beams_it_covers(source: str, z_lo: float, height: float,
-                                                  u: float) -> None:
-    m, _ = _scene(None if source == "xml" else DEFAULT, "box")
+def test_a_box_breaks_exactly_the_beams_it_covers(z_lo: float, height: float, u: float) -> None:
+    m, _ = _scene(DEFAULT, "box")
     d = mujoco.MjData(m)
     z_hi = z_lo + height
     m.geom_size[m.body("probe").geomadr[0]] = [0.05, 0.05, height / 2.0]

@@ -1,4 +1,6 @@
-"""Safety device models: the XML files agree with the code builders and attach with a prefix."""
+"""Safety device models: one source each (the fence, curtain and mat are built in code, the
+operator is its XML file); the scene files written from the builders are current; every device
+attaches with a prefix."""
 
 from __future__ import annotations
 
@@ -9,23 +11,26 @@ import numpy as np
 import pytest
 
 from cell.devices import attach_device
-from cell.devices.fence import FenceGeometry, build_fence
-from cell.devices.floor_mat import FloorMatGeometry, build_floor_mat
-from cell.devices.light_curtain import LightCurtainGeometry, build_light_curtain
+from cell.devices.fence import FenceGeometry
+from cell.devices.floor_mat import FloorMatGeometry
+from cell.devices.light_curtain import LightCurtainGeometry
+from cell.devices.scenes import BUILT_IN_CODE, scene_path, scene_spec
 from cell.errors import ScenarioError
 from cell.paths import MODELS_DIR
 
 MODELS = MODELS_DIR
-BUILDERS: dict[str, Callable[[], mujoco.MjSpec]] = {
-    "light_curtain": build_light_curtain,
-    "floor_mat": build_floor_mat,
-    "fence": build_fence,
-}
 DEVICES = ["light_curtain", "floor_mat", "fence", "operator"]
 
 
+def _spec(device: str) -> mujoco.MjSpec:
+    """The device's one source: its builder's default, or models/<device>/<device>.xml."""
+    if device in BUILT_IN_CODE:
+        return BUILT_IN_CODE[device]()
+    return mujoco.MjSpec.from_file(str(MODELS / device / f"{device}.xml"))
+
+
 def _load(device: str) -> mujoco.MjModel:
-    return mujoco.MjModel.from_xml_path(str(MODELS / device / f"{device}.xml"))
+    return _spec(device).compile()
 
 
 def _signature(m: mujoco.MjModel) -> dict[str, np.ndarray]:
@@ -48,23 +53,29 @@ def _signature(m: mujoco.MjModel) -> dict[str, np.ndarray]:
     return {**names, **arrays}
 
 
-@pytest.mark.parametrize("device", sorted(BUILDERS))
-def test_xml_file_is_what_the_builder_makes_by_default(device: str) -> None:
-    a = _signature(_load(device))
-    b = _signature(BUILDERS[device]().compile())
+@pytest.mark.parametrize("device", sorted(BUILT_IN_CODE))
+def test_a_device_built_in_code_has_no_model_file(device: str) -> None:
+    assert not (MODELS / device / f"{device}.xml").exists()
+    assert "built in code" in (MODELS / device / "README.md").read_text()
+
+
+@pytest.mark.parametrize("device", sorted(BUILT_IN_CODE))
+def test_scene_file_is_what_the_builder_writes(device: str) -> None:
+    """models/<device>/scene.xml is current: rewrite it with `python -m cell.devices.scenes`."""
+    a = _signature(mujoco.MjModel.from_xml_path(str(scene_path(device))))
+    b = _signature(scene_spec(device).compile())
     assert a.keys() == b.keys()
     for key in a:
         if a[key].dtype == object:
             assert a[key].tolist() == b[key].tolist(), key
         else:
-            # MjSpec.to_xml writes 6 significant digits: agree to a micrometre
-            np.testing.assert_allclose(a[key], b[key], atol=1e-6, err_msg=key)
+            # MjSpec.to_xml writes 6 significant digits (1.5708 for pi / 2)
+            np.testing.assert_allclose(a[key], b[key], rtol=5e-6, atol=1e-6, err_msg=key)
 
 
 @pytest.mark.parametrize("device", DEVICES)
 def test_one_root_body_named_after_the_device(device: str) -> None:
-    spec = mujoco.MjSpec.from_file(str(MODELS / device / f"{device}.xml"))
-    roots = [b.name for b in spec.worldbody.bodies]
+    roots = [b.name for b in _spec(device).worldbody.bodies]
     assert roots == [device]
 
 
@@ -74,7 +85,7 @@ def test_attaches_twice_with_prefixes_into_a_frame_and_compiles(device: str) -> 
     parent.compiler.degree = False
     holder = parent.worldbody.add_body(name="holder", pos=[1.0, 2.0, 0.0])
     for k in (1, 2):
-        child = mujoco.MjSpec.from_file(str(MODELS / device / f"{device}.xml"))
+        child = _spec(device)
         attach_device(parent, child, f"{device[:2]}{k}/", body=holder, pos=(3.0 * k, 0.0, 0.0))
     m = parent.compile()
     for k in (1, 2):
