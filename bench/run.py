@@ -53,6 +53,7 @@ from rich.console import Console
 from cell.runner import build_cell, scenario_with
 from cell.scenario import load
 from cell.sweep import sweep
+from layout_fit import try_layouts, verdict
 
 BENCH_DIR = Path(__file__).resolve().parent
 SHIFT_S = 28_800.0                     # an 8-hour shift, s (issue 6)
@@ -61,18 +62,11 @@ SWEEP_ARRIVAL_PERIOD_S = 2.0           # faster than any cycle: the belt queue f
 TARGET_RTF = 480.0                     # issue 6: a shift in at most 60 s
 # Scenarios with 1 and 2 machining centres around the robot, the rest as the default cell.
 MACHINE_SCENARIOS = {1: "robot_centred", 2: "robot_centred_2mc"}
-FOUR_MACHINES_NOTE = (
-    "4 machines: not measured: four machining centres do not fit around one arm6 with the "
-    "conveyor and the pallet (each front is 0.9 m wide about 0.55 m from the robot, some 78 "
-    "degrees of the circle; the build rejects overlapping machines). Three fit, but then the "
-    "pallet stands within 60 degrees of a machine and the arm's joint moves from that machine's "
-    "door to the pallet sweep its wrist into the machine's front (tried: collisions in every "
-    "placement of the pallet). The lecture notes' answer is a mobile robot on a rail, which this "
-    "project does not build yet.")
 TARGET_OVERHEAD = 0.15                 # issue 6: loop at most 15 % over raw mj_step
 TARGET_SCALING = 1.9                   # issue 6: 1 -> 2 workers
 REPLAY_S = 600.0                       # the raw mj_step replay: the README's slice
 PROGRESS_CHUNK_S = 60.0               # simulated seconds between progress updates
+LAYOUT_RUN_S = 60.0                    # a 3- or 4-machine layout that builds is run this long
 SKIP = {"off": False}                  # --no-skip: run.skip_quiescent = false in every run
 
 
@@ -348,6 +342,9 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     ap.add_argument("--sweep-s", type=float, default=60.0, help="simulated seconds per sweep run")
     ap.add_argument("--sweep-runs", type=int, default=4)
     ap.add_argument("--sweep-reps", type=int, default=5, help="alternating 1/2-worker timings")
+    ap.add_argument("--layout-s", type=float, default=LAYOUT_RUN_S,
+                    help="simulated seconds to run a 3- or 4-machine layout that builds "
+                         f"(default {LAYOUT_RUN_S:g})")
     ap.add_argument("--no-skip", action="store_true", help="run.skip_quiescent = false everywhere")
     ap.add_argument("--json", type=Path, default=BENCH_DIR / "results" / "run.json")
     args = ap.parse_args(argv)
@@ -381,7 +378,9 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
         r = _run(MACHINE_SCENARIOS[n], min(args.sweep_s * 2, slice_s))
         r["machines"] = n
         results["machines_sweep"].append(r)
-    results["machines_note"] = FOUR_MACHINES_NOTE
+    # Three and four machines around one arm6: what building (and running) those layouts says.
+    results["layouts"] = [try_layouts(n, args.layout_s) for n in (3, 4)]
+    results["machines_note"] = " ".join(verdict(r) for r in results["layouts"])
     seeds = list(range(1, args.sweep_runs + 1))
     load_avg = os.getloadavg()[0]   # other processes on the machine share the cores
     # The cores' speed drifts on this kind of machine (a virtual one: +-20 % within a minute), so

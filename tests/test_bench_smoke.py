@@ -14,6 +14,8 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def _bench():
+    if str(ROOT / "bench") not in sys.path:   # run.py imports its neighbour layout_fit.py
+        sys.path.insert(0, str(ROOT / "bench"))
     spec = importlib.util.spec_from_file_location("bench_run", ROOT / "bench" / "run.py")
     mod = importlib.util.module_from_spec(spec)
     assert spec.loader is not None
@@ -26,7 +28,7 @@ def test_bench_writes_every_figure(tmp_path: Path) -> None:
     out = tmp_path / "run.json"
     _bench().main(["--slice-s", "1.0", "--replay-s", "0.5", "--parts", "10", "--sweep-s", "0.5",
                    "--sweep-runs", "2", "--sweep-reps", "1", "--machines", "1", "2",
-                   "--json", str(out)])
+                   "--layout-s", "0.5", "--json", str(out)])
     res = json.loads(out.read_text())
     assert [r["scenario"] for r in res["runs"]] == ["robot_centred", "robot_centred_double"]
     for r in res["runs"]:
@@ -52,6 +54,13 @@ def test_bench_writes_every_figure(tmp_path: Path) -> None:
     assert [r["machines"] for r in res["machines_sweep"]] == [1, 2]
     assert res["machines_sweep"][1]["scenario"] == "robot_centred_2mc"
     assert "4 machines: not measured" in res["machines_note"]
+    three, four = res["layouts"]
+    assert (three["machines"], four["machines"]) == (3, 4)
+    # the verdict on four is the loader's: every placement tried fails with an error naming a key
+    assert not four["builds"] and four["rejected"]
+    assert all(": pallet.xyz: " in r["error"] or ": machines[" in r["error"]
+               for r in four["rejected"])
+    assert four["rejected"][0]["error"] in res["machines_note"]
     assert out.with_suffix(".png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 

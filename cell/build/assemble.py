@@ -233,16 +233,26 @@ def polygons_overlap(a: np.ndarray, b: np.ndarray, tol_m: float = 1e-9) -> bool:
 
 
 def check_footprints(scenario: Scenario) -> None:
-    """Raise ScenarioError when a machining centre's footprint overlaps another machine's, the
-    conveyor's or the pallet's, or stands across the safety fence."""
+    """Raise ScenarioError when the pallet's footprint overlaps the conveyor's or the robot's
+    pedestal, or a machining centre's overlaps the pedestal, another machine's, the conveyor's
+    or the pallet's, or stands across the safety fence."""
     file = scenario.source or scenario.name
-    cv, pal = scenario.conveyor, scenario.pallet
-    others = [(f"conveyor {cv.name}", footprint_corners("conveyor", cv.pick_xyz, cv.yaw_deg)),
-              (f"pallet {pal.name}", footprint_corners("pallet", pal.xyz, pal.yaw_deg))]
+    cv, pal, rb = scenario.conveyor, scenario.pallet, scenario.robot
+    h = PEDESTAL_HALF_XY_M
+    pedestal = (f"robot {rb.name}'s pedestal",
+                np.array([[-h, -h], [h, -h], [h, h], [-h, h]]) + np.asarray(rb.base_xyz[:2]))
+    others = [(f"conveyor {cv.name}", footprint_corners("conveyor", cv.pick_xyz, cv.yaw_deg))]
+    mine = footprint_corners("pallet", pal.xyz, pal.yaw_deg)
+    for what, theirs in (*others, pedestal):
+        if polygons_overlap(mine, theirs):
+            raise ScenarioError(f"{file}: pallet.xyz: pallet {pal.name} at {list(pal.xyz)} (yaw "
+                                f"{pal.yaw_deg:g} deg) overlaps {what} on the floor; expected "
+                                "the footprints apart (models/*/README.md)")
+    others.append((f"pallet {pal.name}", mine))
     for k, mc in enumerate(scenario.all_machines):
         key = f"machines[{k}].xyz" if scenario.machines else "machine.xyz"
         mine = footprint_corners("machining_centre", mc.xyz, mc.yaw_deg)
-        for what, theirs in others:
+        for what, theirs in (*others, pedestal):
             if polygons_overlap(mine, theirs):
                 raise ScenarioError(f"{file}: {key}: machine {mc.name} at {list(mc.xyz)} (yaw "
                                     f"{mc.yaw_deg:g} deg) overlaps {what} on the floor; expected "
