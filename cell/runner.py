@@ -21,6 +21,7 @@ from cell.report import build_report
 from cell.scenario import Scenario, load
 from cell.signals import SignalImage
 from cell.fault_report import faults_section
+from cell.halt import halt_section
 from cell.sim.faults import FaultInjector
 from cell.sim.loop import Simulation
 from cell.sim.plant import Plant
@@ -158,6 +159,7 @@ def make_report(cell: Cell, wall_time_s: float) -> dict[str, Any]:
     if cell.safety is not None:
         extra["safety"] = cell.safety.report(sim_t, cell.plant.ledger.counts()["parts_completed"])
     extra["faults"] = faults_section(cell)
+    extra["halt"] = halt_section(cell)
     return build_report(scenario=cell.scenario.name, ledger=cell.plant.ledger, sim_time_s=sim_t,
                         wall_time_s=wall_time_s, utilization=cell.controllers.utilization(sim_t),
                         interlock_waits_s=waits, analytic_cycle_time_s=analytic,
