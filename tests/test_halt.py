@@ -1,4 +1,5 @@
-"""A cell that halts on an alarm no event resets: the report's `halt` says when and why.
+"""A cell that halts on an alarm no event resets: the report's `halt` says when and why, and the
+halted time coasts (the loop's counter) with the same events as without coasting.
 
 The halting cells are ready scenarios with one key changed (written to tmp_path): the robot's
 job timeout cut to 1 s, which a placing move overruns (alarm `robot_fault`), and the machine
@@ -8,12 +9,15 @@ and reason are checked against the run's own alarm events and the alarm list of 
 
 from __future__ import annotations
 
+import dataclasses
+import math
 from pathlib import Path
 
 import pytest
 
 from cell.halt import halt_of
-from cell.runner import run_scenario
+from cell.runner import build_cell, make_report, run_scenario
+from cell.scenario import load
 from cell.scenario.loader import SCENARIOS_DIR
 from controllers.alarms import AlarmRecord
 
@@ -61,3 +65,31 @@ def test_an_alarm_before_the_last_finished_part_is_no_halt() -> None:
     assert halt_of([old, new], last_finished_s=12.0) == {
         "halted": True, "t_s": 30.0, "reason": "robot_fault: timeout"}
     assert halt_of([new, old], last_finished_s=None)["t_s"] == 5.0
+
+
+def _run_halting(path: str, skip: bool, t_split_s: float) -> tuple[dict, float, float]:
+    """The job-timeout halt run to RUN_S in the runner's 1 s chunks: its report, and the time
+    coasted before and after `t_split_s` (the loop's own counter, s)."""
+    scenario = load(path)
+    scenario = dataclasses.replace(scenario, run=dataclasses.replace(
+        scenario.run, duration_s=RUN_S, parts=0, skip_quiescent=skip))
+    cell = build_cell(scenario)
+    sim = cell.sim
+    while sim.t < t_split_s - 1e-9:
+        sim.advance(min(t_split_s, sim.t + 1.0))
+    before = sim.quiet.skipped_s if skip else 0.0
+    while sim.t < RUN_S - 1e-9:
+        sim.advance(min(RUN_S, sim.t + 1.0))
+    after = (sim.quiet.skipped_s if skip else 0.0) - before
+    return make_report(cell, 0.0), before, after
+
+
+def test_a_halt_coasts_with_the_same_events(tmp_path: Path) -> None:
+    base, old, new, _ = HALTS["job_timeout"]
+    path = _variant(tmp_path, base, old, new)
+    plain, _, _ = _run_halting(path, skip=False, t_split_s=RUN_S)
+    t_halt = plain["halt"]["t_s"]
+    report, _, coasted = _run_halting(path, skip=True, t_split_s=math.ceil(t_halt))
+    assert report["events"] == plain["events"] and report["halt"] == plain["halt"]
+    halted_s = RUN_S - math.ceil(t_halt)
+    assert report["sim_time_s"] == pytest.approx(RUN_S) and coasted > 0.95 * halted_s

@@ -137,6 +137,8 @@ class Quiescence:
         self._abuf = np.empty(0)
         self._armed = False
         self._snap: tuple[Any, ...] = ()
+        self._memo_key: tuple[Any, ...] | None = None   # inputs of the last `_still_but_twins`
+        self._memo = False
         self.skipped_s = 0.0       # simulated time coasted, s
         self.skipped_steps = 0     # physics steps not taken
 
@@ -203,7 +205,7 @@ class Quiescence:
         """Every dof at rest within tolerance, but the spindles and the moving slides that
         their twins step (see the module docstring)."""
         self._moving_slides = []
-        if not self._still_but_twins():
+        if not self._still_but_twins_memo():
             return False
         if not self.use_twins:
             return True
@@ -217,6 +219,43 @@ class Quiescence:
                 return False
         self._moving_slides = moving
         return True
+
+    def _still_but_twins_memo(self) -> bool:
+        """`_still_but_twins`, recomputed only when one of its inputs changed.
+
+        Over a coasted halt those inputs stay bit-identical scan after scan (coasting writes
+        nothing but the clock and the twins' trees, whose speeds the test leaves out unless a
+        twin is missing), so the test is made once instead of every scan.
+        """
+        d = self.d
+        vel_dofs, acc_dofs = self._judged_dofs()
+        key = (self._qvel.take(vel_dofs).tobytes(), self._qacc.take(acc_dofs).tobytes(),
+               self._tree_awake.tobytes(), d.contact.geom[:d.ncon].tobytes(),
+               tuple(None if p is None else p.body for p in self._held.values()),
+               self.use_twins, self.vel_tol, self.acc_tol, tuple(self._spindles))
+        if key != self._memo_key:
+            self._memo = self._still_but_twins()
+            self._memo_key = key
+        return self._memo
+
+    def _judged_dofs(self) -> tuple[np.ndarray, np.ndarray]:
+        """The dofs whose speed, and those whose acceleration, `_still_but_twins` can judge: all
+        but the spindles' speeds, and with the twins on, neither of the twinned trees' dofs."""
+        key = (self.use_twins, tuple(self._spindles))
+        if getattr(self, "_judged_key", None) != key:
+            nv = self.m.nv
+            free_vel = {dof for dof, _, _ in self._spindles}
+            free_acc: set[int] = set()
+            if self.use_twins:
+                free_acc = {dof for (dof, _, _), tw in zip(self._spindles, self._twins)
+                            if tw is not None}
+                slides = {tw.dof for tw in self._slides}
+                free_vel |= slides
+                free_acc |= slides
+            self._judged = (np.array([i for i in range(nv) if i not in free_vel], dtype=np.intp),
+                            np.array([i for i in range(nv) if i not in free_acc], dtype=np.intp))
+            self._judged_key = key
+        return self._judged
 
     def _still_but_twins(self) -> bool:
         """`still` for every dof but those of the twins' trees (the spindles always; the doors
