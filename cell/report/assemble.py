@@ -16,6 +16,7 @@ from typing import Any
 
 from cell.analytic import analytic_cycle
 from cell.fault_report import faults_section
+from cell.halt import halt_section
 from cell.payload_report import payload_section
 from cell.report.production import production_section, scrapped_parts
 from cell.sim.parts import Ledger
@@ -82,7 +83,8 @@ def make_report(cell: Any, wall_time_s: float) -> dict[str, Any]:
              "timeline": timeline_intervals(cell),
              "safety": safety_section(cell, sim_t, ledger.counts()["parts_completed"]),
              "faults": faults_section(cell),
-             "payload": _payload(cell)}
+             "payload": _payload(cell),
+             "halt": halt_section(cell)}
     return build_report(scenario=cell.scenario.name, ledger=ledger, sim_time_s=sim_t,
                         wall_time_s=wall_time_s, utilization=cell.controllers.utilization(sim_t),
                         interlock_waits_s=cell.controllers.interlock_waits_s(),
