@@ -21,8 +21,7 @@ import cell
 from cell import paths
 from cell.scenario import DEFAULT_SCENARIO, resolve_path
 
-SOURCE_ITEMS = ("cell", "controllers", "models", "scenarios", "setup.py", "pyproject.toml",
-                "README.md")
+SOURCE_ITEMS = ("cell", "controllers", "models", "scenarios", "pyproject.toml", "README.md")
 BUILD_TIMEOUT_S = 300
 RUN_TIMEOUT_S = 300
 
@@ -47,6 +46,18 @@ def test_no_module_counts_parent_folders() -> None:
                  for p in (paths.CHECKOUT_ROOT / folder).rglob("*.py")
                  if "parents[" in p.read_text()]
     assert not offenders
+
+
+def test_pyproject_lists_every_package_of_the_source_tree() -> None:
+    """The explicit package list of pyproject.toml (it maps models/ and scenarios/ into the
+    wheel) names every folder of Python modules under cell/ and controllers/, and no other."""
+    import tomllib
+    listed = tomllib.loads((paths.CHECKOUT_ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"]
+    found = {p.parent.relative_to(paths.CHECKOUT_ROOT).as_posix().replace("/", ".")
+             for folder in ("cell", "controllers") for p in (paths.CHECKOUT_ROOT / folder).rglob("*.py")
+             if "__pycache__" not in p.parts}
+    data = {f"cell.{paths.PACKAGE_DATA}.models", f"cell.{paths.PACKAGE_DATA}.scenarios"}
+    assert set(listed) == found | data
 
 
 @pytest.fixture(scope="module")

@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from cell.errors import CellError
-from cell.kinematics.arm6 import DH_TOML
+from cell.paths import MODELS_DIR
 from cell.precision.iso9283 import CYCLES, POSE_NAMES, PoseCharacteristics
 from cell.precision.pose_test import joint_commands, run_pose_test
 from cell.precision.resolution import SpatialResolution, spatial_resolution
@@ -53,7 +53,7 @@ def dh_error_json(error: np.ndarray) -> list[dict[str, Any]]:
 def setup_json(setup: PrecisionSetup) -> dict[str, Any]:
     """The stated inputs: spec file, measuring point, test cube, the robot's DH error."""
     spec = setup.spec
-    root = DH_TOML.parents[2]
+    root = MODELS_DIR.parent
     source = spec.source.resolve()
     shown = source.relative_to(root) if source.is_relative_to(root) else source
     return {"robot": setup.nominal.name, "spec": str(shown),
