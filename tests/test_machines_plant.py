@@ -214,8 +214,9 @@ def test_image_has_each_machines_signals(two) -> None:
         for key, initial in (("door_cmd", True), ("clamp_cmd", False), ("spindle_cmd", False),
                              ("lamp", 0)):
             assert img.kind(f"{mc}.{key}") == "DO" and img[f"{mc}.{key}"] == initial
-    # One block per device in composition order: the conveyor, each machine, the pallet.
-    assert [b.name for b in plant.blocks] == ["cv1", "mc1", "mc2", "pal1"]
+    # One block per device in composition order: the conveyor, each machine, the pallet, the
+    # gripper.
+    assert [b.name for b in plant.blocks] == ["cv1", "mc1", "mc2", "pal1", "r1.gA"]
 
 
 def test_plant_reads_and_drives_each_machine(two) -> None:
