@@ -27,7 +27,7 @@ PERIOD_S = 8.0
 
 @dataclass
 class StandIn:
-    n: Names = field(default_factory=lambda: Names("r1", "cv1", "mc1", "pal1"))
+    n: Names = field(default_factory=lambda: Names("r1", "cv1", "pal1", ("mc1",)))
     cmap: SimpleNamespace = field(default_factory=lambda: SimpleNamespace(tools={"gA": None}))
     arrivals: ArrivalSchedule = field(default_factory=lambda: ArrivalSchedule(
         ArrivalSpec(kind="periodic", period_s=PERIOD_S, start_s=0.0), seed=1))

@@ -39,13 +39,12 @@ class Names:
     """Device instance names of the cell."""
     robot: str
     conveyor: str
-    machine: str
     pallet: str
-    machines: tuple[str, ...] = ()   # every machining centre, the first is `machine`
+    machines: tuple[str, ...]   # every machining centre, one or several, in scenario order
 
     @property
     def all_machines(self) -> tuple[str, ...]:
-        return self.machines or (self.machine,)
+        return self.machines
 
 
 class Plant(PartFlow):
@@ -57,8 +56,8 @@ class Plant(PartFlow):
         self.d = mujoco.MjData(self.m)
         self.sc = scenario
         self.home_q = np.array(cmap.home_q if home_q is None else home_q, dtype=float)
-        self.n = Names(scenario.robot.name, scenario.conveyor.name, scenario.machine.name,
-                       scenario.pallet.name, tuple(mc.name for mc in scenario.all_machines))
+        self.n = Names(scenario.robot.name, scenario.conveyor.name, scenario.pallet.name,
+                       tuple(mc.name for mc in scenario.all_machines))
         self.log = log or (lambda t, level, kind, detail: None)
         self.half = part_half_extents(scenario)
         self.ledger = Ledger(len(cmap.part_bodies))

@@ -234,7 +234,7 @@ class Quiescence:
         vel_dofs, acc_dofs = self._judged_dofs()
         key = (self._qvel.take(vel_dofs).tobytes(), self._qacc.take(acc_dofs).tobytes(),
                self._tree_awake.tobytes(), d.contact.geom[:d.ncon].tobytes(),
-               tuple(None if p is None else p.body for p in self._held.values()),
+               tuple(None if g.held is None else g.held.body for g in self._grippers),
                self.use_twins, self.vel_tol, self.acc_tol, tuple(self._spindles))
         if key != self._memo_key:
             self._memo = self._still_but_twins()
