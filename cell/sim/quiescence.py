@@ -139,6 +139,8 @@ class Quiescence:
         self._snap: tuple[Any, ...] = ()
         self._memo_key: tuple[Any, ...] | None = None   # inputs of the last `_still_but_twins`
         self._memo = False
+        self._judged_key: tuple[Any, ...] | None = None  # what `_judged_dofs` was made for
+        self._judged = (np.zeros(0, dtype=np.intp), np.zeros(0, dtype=np.intp))
         self.skipped_s = 0.0       # simulated time coasted, s
         self.skipped_steps = 0     # physics steps not taken
 
@@ -242,7 +244,7 @@ class Quiescence:
         """The dofs whose speed, and those whose acceleration, `_still_but_twins` can judge: all
         but the spindles' speeds, and with the twins on, neither of the twinned trees' dofs."""
         key = (self.use_twins, tuple(self._spindles))
-        if getattr(self, "_judged_key", None) != key:
+        if self._judged_key != key:
             nv = self.m.nv
             free_vel = {dof for dof, _, _ in self._spindles}
             free_acc: set[int] = set()
