@@ -1,4 +1,5 @@
-"""The payload check in the running cell: a heavy part in the vacuum gripper, on drives derated
+"""The payload check in the running cell: a heavier part (0.6 kg: the cup still holds it at full
+speed) in the vacuum gripper, on drives derated
 to 35 % of arm6's rated torques, gets moves slowed to fit and a longer cycle than the default
 part, and than the same heavy part on the full ratings (where nothing is slowed); the check's
 arm and gripper masses are the compiled cell's."""
@@ -20,7 +21,7 @@ from cell.scenario import load
 
 SCENARIO = "robot_centred_vacuum"
 PARTS = 2
-HEAVY_KG = 1.5
+HEAVY_KG = 0.6   # the vacuum cup holds it at full speed (1.0 kg overloads its 42 N grip)
 DERATED = 0.35
 CASES = {
     "default_part": (None, DERATED),

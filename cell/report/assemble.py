@@ -84,7 +84,8 @@ def make_report(cell: Any, wall_time_s: float) -> dict[str, Any]:
              "safety": safety_section(cell, sim_t, ledger.counts()["parts_completed"]),
              "faults": faults_section(cell),
              "payload": _payload(cell),
-             "halt": halt_section(cell)}
+             "halt": halt_section(cell),
+             "devices": {b.name: b.report(sim_t) for b in cell.plant.blocks}}
     return build_report(scenario=cell.scenario.name, ledger=ledger, sim_time_s=sim_t,
                         wall_time_s=wall_time_s, utilization=cell.controllers.utilization(sim_t),
                         interlock_waits_s=cell.controllers.interlock_waits_s(),

@@ -122,6 +122,7 @@ class Quiescence:
         self.pending = 0                            # steps coasted, not yet flushed to twins
         self.use_twins = any(tw is not None for tw in self._twins) or bool(self._slides)
         self._grippers = tuple(plant.grippers.values())   # their `held` Part (or None)
+        self._blocks = tuple(plant.blocks)   # every device block: each says whether it is still
         self._part_dof = [int(x) for x in c.part_dof]
         self._dof_tree = np.asarray(m.dof_treeid)
         self._belt = int(c.belt_geom)
@@ -185,7 +186,7 @@ class Quiescence:
         n, before = self._snap
         if len(img.changes) != n or not self._unchanged(before):
             return False
-        if not all(g.still() for g in self._grippers):   # a cup's vacuum building up
+        if not all(b.still() for b in self._blocks):   # e.g. a cup's vacuum building up
             return False
         return self.still()
 

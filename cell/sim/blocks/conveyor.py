@@ -9,6 +9,7 @@ although `run` is on.
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable
+from typing import Any
 
 import mujoco
 
@@ -32,11 +33,16 @@ class ConveyorIO(DeviceIO):
         self._sig_eye, self._sig_run = f"{name}.part_present", f"{name}.run"
         self.belt_on = False
         self.jammed = False
+        self.belt_starts = 0
         self.eye_clear = -1.0
         self._blocked_at = 0.0
 
     def signals(self) -> tuple[SignalDecl, ...]:
         return conveyor_signals(self.name)
+
+    def report(self, sim_time_s: float) -> dict[str, Any]:
+        """How often the belt started, and whether it ended the run jammed."""
+        return {"belt_starts": self.belt_starts, "jammed": self.jammed}
 
     def calibrate(self) -> None:
         """The eye's clear beam length, read with nothing on the belt (at reset)."""
@@ -54,6 +60,7 @@ class ConveyorIO(DeviceIO):
         if run == self.belt_on:
             return
         self.belt_on = run
+        self.belt_starts += run
         self.m.geom_surfacevel[self.belt_geom, :3] = (self.speed_mps if run else 0.0, 0.0, 0.0)
         if run:   # a sleeping part is not driven by a restarted belt: wake those on the belt
             qvel = self.d.qvel

@@ -10,6 +10,8 @@ changes).
 
 from __future__ import annotations
 
+from typing import Any
+
 import mujoco
 
 from cell.build.cellmap import MachineMap
@@ -45,9 +47,15 @@ class MachineIO(DeviceIO):
         self._door_cmd, self._clamp_cmd, self._spindle_cmd, self._lamp = (
             f"{mm.name}.{key}" for key in ("door_cmd", "clamp_cmd", "spindle_cmd", "lamp"))
         self._lamp_shown: int | None = None
+        self._door_open_cmd = True
+        self.door_closes = 0
 
     def signals(self) -> tuple[SignalDecl, ...]:
         return machine_signals(self.name)
+
+    def report(self, sim_time_s: float) -> dict[str, Any]:
+        """How many times the door was commanded closed (a machine cycle each, or an abort)."""
+        return {"door_closes": self.door_closes}
 
     def open_door(self) -> None:
         """The door at its open end, commanded open (the cell's starting state)."""
@@ -70,7 +78,11 @@ class MachineIO(DeviceIO):
 
     def write(self, t: float, image: SignalImage, scan_s: float) -> None:
         mm, ctrl = self.mm, self.d.ctrl
-        ctrl[mm.door_act] = mm.door_range[1] if image[self._door_cmd] else mm.door_range[0]
+        door_open = bool(image[self._door_cmd])
+        if door_open != self._door_open_cmd:
+            self._door_open_cmd = door_open
+            self.door_closes += not door_open
+        ctrl[mm.door_act] = mm.door_range[1] if door_open else mm.door_range[0]
         ctrl[mm.clamp_act] = mm.clamp_range[1] if image[self._clamp_cmd] else mm.clamp_range[0]
         ctrl[mm.spindle_act] = self._spindle_hi if image[self._spindle_cmd] else 0.0
         lamp = int(image[self._lamp])

@@ -8,6 +8,7 @@ is full; the part flow takes the finished parts out when the swap is done.
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -33,6 +34,7 @@ class PalletIO(DeviceIO):
         self._inputs = (f"{name}.present",) + tuple(f"{name}.slot{k}" for k in range(self.n_slots))
         self._sig_swap = f"{name}.swap"
         self.swap_until: float | None = None
+        self.swaps = 0
 
     def signals(self) -> tuple[SignalDecl, ...]:
         return pallet_signals(self.name, self.n_slots)
@@ -43,7 +45,12 @@ class PalletIO(DeviceIO):
     def write(self, t: float, image: SignalImage, scan_s: float) -> None:
         if image[self._sig_swap] and self.swap_until is None and self._full():
             self.swap_until = t + self.swap_time_s
+            self.swaps += 1
             self._log(t, "INFO", "pallet_swap", f"{self.name} full: swapping ({self.swap_time_s:g} s)")
+
+    def report(self, sim_time_s: float) -> dict[str, Any]:
+        """How many full pallets were swapped (started), and whether a swap was under way at the end."""
+        return {"swaps": self.swaps, "swapping": self.swap_until is not None}
 
     def swap_done(self, t: float) -> bool:
         """True once, at the first scan after a swap's time has run out (then it is over)."""
