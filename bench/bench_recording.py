@@ -1,6 +1,6 @@
 """Recording overhead: the arm6 scene under random servo motion, with and without a Recorder.
 
-60 s of simulated time at the model's 2 ms step, frames at 30 Hz (issue 5 defaults). The recorded
+60 s of simulated time at the model's 2 ms step, frames at 30 Hz (the recording specification defaults). The recorded
 loop does what the simulation loop does: `due`, `frame`, `robot` (joints, TCP, speed) every
 frame, a signal change every second, and `save` at the end (included in its wall time). Runs
 alternate baseline / recorded and the medians are compared, so both see the same machine load.
@@ -30,8 +30,8 @@ from cell.recording import Recorder
 
 SCENE = model_path("arm6", "scene.xml")
 DEFAULT_JSON = Path(__file__).resolve().parent / "results" / "bench_recording.json"
-SIM_S = 60.0            # issue 5 bench: 60 s of simulated time
-RATE_HZ = 30.0          # issue 5: default frame rate
+SIM_S = 60.0            # the recording specification bench: 60 s of simulated time
+RATE_HZ = 30.0          # the recording specification: default frame rate
 TARGET_PERIOD_S = 0.5   # a new random servo target twice a second
 MOTION_FRACTION = 0.5   # targets drawn within this fraction of each joint's control range
 SEED = 1

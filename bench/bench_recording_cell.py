@@ -9,7 +9,7 @@ that figure (measured: 1-4 % on this 2-core machine shared with other jobs). The
 record timer around each frame gives the in-loop part directly. To either are added the once-per-run costs of a
 recording, each timed directly: importing Rerun (in a fresh process, as `workcell run --rrd`
 pays it), `attach_recorder` (the static geometry) and `finish_recording` (the discrete series and
-writing the .rrd). Issue 5's target: at most 10 % extra wall time.
+writing the .rrd). The recording specification's target: at most 10 % extra wall time.
 
     /tmp/venv/bin/python bench/bench_recording_cell.py [--parts 10] [--json PATH]
 
@@ -36,7 +36,7 @@ BENCH_DIR = Path(__file__).resolve().parent
 DEFAULT_JSON = BENCH_DIR / "results" / "bench_recording_cell.json"
 PARTS = 10              # the brief: the default scenario, 10 parts
 CHUNK_S = 1.0           # simulated seconds per alternation (cell.runner.run_cell's chunk)
-TARGET_RATIO = 1.10     # issue 5: recording adds at most 10 % to the wall time
+TARGET_RATIO = 1.10     # the recording specification: recording adds at most 10 % to the wall time
 IMPORT_PROBE = ("import time; import cell.runner; t0 = time.perf_counter(); "
                 "import cell.recording.session; print(time.perf_counter() - t0)")
 IMPORT_REPEATS = 3

@@ -1,4 +1,4 @@
-"""Simulation speed of the cell: real-time factor, where the wall time goes, scaling (issue 6).
+"""Simulation speed of the cell: real-time factor, where the wall time goes, scaling (the speed specification).
 
     python bench/run.py [--slice-s 600] [--scenarios ...] [--replay-s 600] [--parts 10 50 200]
                         [--sweep-s 60] [--sweep-reps 3] [--no-skip] [--json PATH]
@@ -56,14 +56,14 @@ from cell.sweep import sweep
 from layout_fit import try_layouts, verdict
 
 BENCH_DIR = Path(__file__).resolve().parent
-SHIFT_S = 28_800.0                     # an 8-hour shift, s (issue 6)
+SHIFT_S = 28_800.0                     # an 8-hour shift, s (the speed specification)
 SCENARIOS = ("robot_centred", "robot_centred_double")
 SWEEP_ARRIVAL_PERIOD_S = 2.0           # faster than any cycle: the belt queue fills
-TARGET_RTF = 480.0                     # issue 6: a shift in at most 60 s
+TARGET_RTF = 480.0                     # the speed specification: a shift in at most 60 s
 # Scenarios with 1 and 2 machining centres around the robot, the rest as the default cell.
 MACHINE_SCENARIOS = {1: "robot_centred", 2: "robot_centred_2mc"}
-TARGET_OVERHEAD = 0.15                 # issue 6: loop at most 15 % over raw mj_step
-TARGET_SCALING = 1.9                   # issue 6: 1 -> 2 workers
+TARGET_OVERHEAD = 0.15                 # the speed specification: loop at most 15 % over raw mj_step
+TARGET_SCALING = 1.9                   # the speed specification: 1 -> 2 workers
 REPLAY_S = 600.0                       # the raw mj_step replay: the README's slice
 PROGRESS_CHUNK_S = 60.0               # simulated seconds between progress updates
 LAYOUT_RUN_S = 60.0                    # a 3- or 4-machine layout that builds is run this long

@@ -30,7 +30,7 @@ from controllers.robot_jobs import MOVE_KINDS, Job, Move
 
 SCENE = model_path("arm6", "scene.xml")
 SCAN_S = 0.010          # PLC scan, s (the scenario default)
-PATH_RATE_HZ = 250.0    # robot path-update rate, Hz (issue 2 default)
+PATH_RATE_HZ = 250.0    # robot path-update rate, Hz (the kinematics specification default)
 TCP_SPEED_MPS = 1.0     # straight-line TCP speed limit, m/s (scenario default)
 TCP_ACCEL_MPS2 = 4.0    # straight-line TCP acceleration limit, m/s^2 (scenario default)
 DEMO_TIMEOUT_S = 60.0   # simulated time allowed for the whole program, s

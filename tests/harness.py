@@ -17,7 +17,7 @@ from controllers.machine import MachineConfig, MachineController
 from controllers.scan import Controllers, build_controllers
 from fakeplant import FakePlant, FakeTimes
 
-SCAN_S = 0.01  # PLC scan period, s (issue 3: default 10 ms)
+SCAN_S = 0.01  # PLC scan period, s (the cell specification: default 10 ms)
 
 
 @dataclass

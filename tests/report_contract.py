@@ -1,4 +1,4 @@
-"""The JSON report contract of issue 3, written out once for the tests that check a report.
+"""The JSON report contract of the cell specification, written out once for the tests that check a report.
 
 The keys and types below are copied from the issue text (`--json` "writes the same data with at
 least these keys"), not from cell/report/, so a renamed or retyped key fails the tests;

@@ -20,12 +20,12 @@ from cell.trajectory import cubic_coefficients
 
 ARM6_DIR: Path = MODELS_DIR / "arm6"
 N_JOINTS = 6
-FK_TOL_M = 1e-9  # issue 2: "FK from the DH table equals MuJoCo's flange site pose to 1e-9 m"
+FK_TOL_M = 1e-9  # the kinematics specification: "FK from the DH table equals MuJoCo's flange site pose to 1e-9 m"
 ROT_TOL = 1e-9  # rotation matrix entries, same bound
 JAC_TOL = 1e-9
 HOLD_TOL_RAD = 1e-3  # gravity compensation: home held within 1 mrad after 1 s
 SLOW_MOVE_TOL_RAD = 5e-3  # servo tracking of a slow cubic move
-PATH_RATE_HZ = 250.0  # path-update rate of the robot controller (issue 2 default)
+PATH_RATE_HZ = 250.0  # path-update rate of the robot controller (the kinematics specification default)
 N_RANDOM_CONFIGS = 24
 
 

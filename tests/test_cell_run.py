@@ -1,4 +1,4 @@
-"""Whole cycles of the robot-centred cell in MuJoCo: issue 3's "done when" for the running cell.
+"""Whole cycles of the robot-centred cell in MuJoCo: the cell specification's "done when" for the running cell.
 
 One module-scoped run of scenarios/robot_centred.toml for 20 parts (about 30 s wall) and one of
 robot_centred_double.toml for 4 parts (the first plus three steady cycles). References from
@@ -22,7 +22,7 @@ from cell.build.assemble import part_half_extents
 from cell.runner import Cell, build_cell, run_cell, scenario_with
 from cell.scenario import load
 
-SINGLE_PARTS = 20             # issue 3: at least 20 parts of the default scenario
+SINGLE_PARTS = 20             # the cell specification: at least 20 parts of the default scenario
 DOUBLE_PARTS = 4              # first part + three steady cycles (they agree within 1 %)
 SAVING_TOLERANCE = 0.25       # |measured saving / hidden robot time - 1|
 ANALYTIC_BELOW_BY_AT_MOST = 0.10   # the element-time estimate is below the simulation, not far

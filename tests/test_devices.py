@@ -1,4 +1,4 @@
-"""Device models (issue 3, Models): every file compiles alone and attached with a prefix, and the
+"""Device models (the cell specification, Models): every file compiles alone and attached with a prefix, and the
 conveyor, machining centre and pallet behave as their READMEs say, measured in MuJoCo itself.
 
 References: the belt speed is the surface velocity written into the model; the clear photo-eye

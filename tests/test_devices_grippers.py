@@ -1,4 +1,4 @@
-"""Gripper models (issue 3, Models): grasps sensed by the model's own sensors, measured in MuJoCo.
+"""Gripper models (the cell specification, Models): grasps sensed by the model's own sensors, measured in MuJoCo.
 
 References: a closed parallel gripper's aperture sensor must equal the part width (set in the
 scene); each pad's touch sensor must read the actuator's force limit (60 N, the file's

@@ -18,7 +18,7 @@ from cell.paths import MODELS_DIR
 
 SCENES: list[Path] = sorted(MODELS_DIR.glob("**/scene.xml"))
 
-SIM_TIME_S = 1.0  # issue 2: "steps it 1 s under random in-range controls"
+SIM_TIME_S = 1.0  # the kinematics specification: "steps it 1 s under random in-range controls"
 CONTROL_PERIOD_S = 0.1  # a new random control vector ten times a second
 UNLIMITED_CTRL = 1.0  # bound of the draw for an actuator that declares no ctrlrange (chosen)
 

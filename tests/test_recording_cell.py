@@ -29,7 +29,7 @@ PARTS = 2
 DURATION_S = 60.0          # enough for 2 parts of the default scenario (done at ~43 s)
 SHORT_S = 3.0              # the determinism runs
 SEED = 1
-RATE_HZ = 30.0             # issue 5: default frame rate
+RATE_HZ = 30.0             # the recording specification: default frame rate
 SERVO_PERIOD_S = 1.0 / 250.0   # scenario run.path_rate_hz: frames fall on servo ticks
 SCALARS, TEXT = "Scalars:scalars", "TextLog:text"
 

@@ -1,4 +1,4 @@
-"""Speed shortcuts of the controllers (issue 6) against their plain forms.
+"""Speed shortcuts of the controllers (the speed specification) against their plain forms.
 
 - The robot controller's zone flags skip FK while a Lipschitz bound shows no point can have
   reached a zone face: along random joint-space walks (small and large steps, through the zone

@@ -1,4 +1,4 @@
-"""The speed shortcuts of issue 6 leave the cell's results unchanged.
+"""The speed shortcuts of the speed specification leave the cell's results unchanged.
 
 Shortcuts under test: the machine-internal contact exclusions in the model build
 (cell.build.assemble), the robot controller's cached zone / home flags (recomputed only when a

@@ -1,4 +1,4 @@
-"""The plant side's per-scan shortcuts of issue 6 give the same answers as the direct computation.
+"""The plant side's per-scan shortcuts of the speed specification give the same answers as the direct computation.
 
 References: MuJoCo's own `mj_ray` per slot and `data.xpos` rows; numpy's `array_equal`, `max` and
 boolean indexing as the quiescence test wrote them before; per-signal writes to the image; the

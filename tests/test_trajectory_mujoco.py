@@ -22,7 +22,7 @@ ARM = load_arm6()
 ROBOT = arm6_robot()
 SERVO_DT = 0.004      # 250 Hz path-update rate
 SCAN_EVERY = 3        # PLC scan every 12 ms
-LINE_TOL_M = 1e-3     # issue 2: the TCP within 1 mm of the line
+LINE_TOL_M = 1e-3     # the kinematics specification: the TCP within 1 mm of the line
 Q_A = np.array([0.2, 0.3, 0.4, 0.1, 0.8, -0.3])
 
 

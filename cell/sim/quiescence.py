@@ -1,4 +1,4 @@
-"""Skipping quiescent physics (issue 6): coast the clock while nothing in the cell moves.
+"""Skipping quiescent physics (the speed specification): coast the clock while nothing in the cell moves.
 
 At each PLC scan boundary the loop asks whether the next scan period needs physics. It does not
 when, over the scan just run,
@@ -74,7 +74,7 @@ import numpy as np
 from cell.sim.twin import TreeTwin
 
 # A still joint (rad/s or m/s): the servo-held arm settles to ~1e-6 rad/s at rest; moving joints of
-# the cell are > 1e-2 (issue 6 brief: judge 'still' by qvel tolerance, e.g. 1e-4 rad/s).
+# the cell are > 1e-2 (the speed specification brief: judge 'still' by qvel tolerance, e.g. 1e-4 rad/s).
 STILL_VEL_TOL = 1e-4
 # Steady (rad/s^2 or m/s^2): over a 10 ms scan this changes a velocity by < 1e-5.
 STILL_ACC_TOL = 1e-3

@@ -7,7 +7,7 @@ shorter than the gap would be; parts are at least a few centimetres tall). One r
 PLC scan costs about 1.5 us each, far less than a rangefinder sensor evaluated at every physics
 step. Nearly all of that is the Python call (MuJoCo's loop over the geoms is cheap), but
 `mujoco.mj_multiRay` casts a fan of rays from one point, not parallel beams from six; and a numpy
-pre-test of which geoms come near the beams costs as many calls as it saves (issue 6).
+pre-test of which geoms come near the beams costs as many calls as it saves (the speed specification).
 """
 
 from __future__ import annotations

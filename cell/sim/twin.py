@@ -1,4 +1,4 @@
-"""A one-tree twin: MuJoCo stepping one kinematic tree of the cell alone (issue 6).
+"""A one-tree twin: MuJoCo stepping one kinematic tree of the cell alone (the speed specification).
 
 A tree that is one body on one hinge or slide joint, hung from bodies fixed to the world, driven
 by its own actuators and touching nothing, moves as it would in the whole cell: the cell's mass
