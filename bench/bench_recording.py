@@ -1,6 +1,6 @@
 """Recording overhead: the arm6 scene under random servo motion, with and without a Recorder.
 
-60 s of simulated time at the model's 2 ms step, frames at 30 Hz (issue 5 defaults). The recorded
+60 s of simulated time at the model's 2 ms step, frames at 30 Hz (the recording specification defaults). The recorded
 loop does what the simulation loop does: `due`, `frame`, `robot` (joints, TCP, speed) every
 frame, a signal change every second, and `save` at the end (included in its wall time). Runs
 alternate baseline / recorded and the medians are compared, so both see the same machine load.
@@ -25,13 +25,13 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from cell.paths import MODELS_DIR, model_path
 from cell.recording import Recorder
 
-ROOT = Path(__file__).resolve().parents[1]
-SCENE = ROOT / "models" / "arm6" / "scene.xml"
-DEFAULT_JSON = ROOT / "bench" / "results" / "bench_recording.json"
-SIM_S = 60.0            # issue 5 bench: 60 s of simulated time
-RATE_HZ = 30.0          # issue 5: default frame rate
+SCENE = model_path("arm6", "scene.xml")
+DEFAULT_JSON = Path(__file__).resolve().parent / "results" / "bench_recording.json"
+SIM_S = 60.0            # the recording specification bench: 60 s of simulated time
+RATE_HZ = 30.0          # the recording specification: default frame rate
 TARGET_PERIOD_S = 0.5   # a new random servo target twice a second
 MOTION_FRACTION = 0.5   # targets drawn within this fraction of each joint's control range
 SEED = 1
@@ -109,7 +109,7 @@ def main() -> None:
     per_frame_us = c / frames * 1e6
     direct = (b + f + c) / b
     result = {
-        "bench": "recording", "scene": str(SCENE.relative_to(ROOT)), "sim_s": args.sim_s,
+        "bench": "recording", "scene": str(SCENE.relative_to(MODELS_DIR.parent)), "sim_s": args.sim_s,
         "timestep_s": model.opt.timestep, "rate_hz": RATE_HZ, "frames": frames,
         "moving_bodies": int(np.count_nonzero(model.body_weldid)),
         "repeats": args.repeats, "baseline_wall_s": base, "recorded_wall_s": recorded,

@@ -1,4 +1,4 @@
-"""Device models (issue 3, Models): every file compiles alone and attached with a prefix, and the
+"""Device models (the cell specification, Models): every file compiles alone and attached with a prefix, and the
 conveyor, machining centre and pallet behave as their READMEs say, measured in MuJoCo itself.
 
 References: the belt speed is the surface velocity written into the model; the clear photo-eye
@@ -15,7 +15,8 @@ import mujoco
 import numpy as np
 import pytest
 
-MODELS_DIR: Path = Path(__file__).resolve().parents[1] / "models"
+from cell.paths import MODELS_DIR
+
 DEVICES: tuple[str, ...] = ("conveyor", "machining_centre", "pallet", "gripper_parallel",
                             "gripper_vacuum", "gripper_double")
 ROOT_BODY: dict[str, str] = {"conveyor": "conveyor", "machining_centre": "machining_centre",

@@ -5,25 +5,24 @@ TCP stays below 250 mm/s."""
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import mujoco
 import numpy as np
 import pytest
 
 from cell.kinematics import arm6_robot
 from cell.kinematics.arm6 import load_arm6
+from cell.paths import MODELS_DIR
 from cell.signals import SignalImage
 from cell.trajectory import joint_move
 from controllers.robot import REDUCED_SPEED_MPS, RobotController
 from controllers.robot_jobs import Job, Move
 
-SCENE = Path(__file__).resolve().parents[1] / "models" / "arm6" / "scene.xml"
+SCENE = MODELS_DIR / "arm6" / "scene.xml"
 ARM = load_arm6()
 ROBOT = arm6_robot()
 SERVO_DT = 0.004      # 250 Hz path-update rate
 SCAN_EVERY = 3        # PLC scan every 12 ms
-LINE_TOL_M = 1e-3     # issue 2: the TCP within 1 mm of the line
+LINE_TOL_M = 1e-3     # the kinematics specification: the TCP within 1 mm of the line
 Q_A = np.array([0.2, 0.3, 0.4, 0.1, 0.8, -0.3])
 
 

@@ -1,4 +1,4 @@
-"""Skipping quiescent physics (issue 6): coast the clock while nothing in the cell moves.
+"""Skipping quiescent physics (the speed specification): coast the clock while nothing in the cell moves.
 
 At each PLC scan boundary the loop asks whether the next scan period needs physics. It does not
 when, over the scan just run,
@@ -74,7 +74,7 @@ import numpy as np
 from cell.sim.twin import TreeTwin
 
 # A still joint (rad/s or m/s): the servo-held arm settles to ~1e-6 rad/s at rest; moving joints of
-# the cell are > 1e-2 (issue 6 brief: judge 'still' by qvel tolerance, e.g. 1e-4 rad/s).
+# the cell are > 1e-2 (the speed specification brief: judge 'still' by qvel tolerance, e.g. 1e-4 rad/s).
 STILL_VEL_TOL = 1e-4
 # Steady (rad/s^2 or m/s^2): over a 10 ms scan this changes a velocity by < 1e-5.
 STILL_ACC_TOL = 1e-3
@@ -122,6 +122,7 @@ class Quiescence:
         self.pending = 0                            # steps coasted, not yet flushed to twins
         self.use_twins = any(tw is not None for tw in self._twins) or bool(self._slides)
         self._grippers = tuple(plant.grippers.values())   # their `held` Part (or None)
+        self._blocks = tuple(plant.blocks)   # every device block: each says whether it is still
         self._part_dof = [int(x) for x in c.part_dof]
         self._dof_tree = np.asarray(m.dof_treeid)
         self._belt = int(c.belt_geom)
@@ -138,6 +139,10 @@ class Quiescence:
         self._abuf = np.empty(0)
         self._armed = False
         self._snap: tuple[Any, ...] = ()
+        self._memo_key: tuple[Any, ...] | None = None   # inputs of the last `_still_but_twins`
+        self._memo = False
+        self._judged_key: tuple[Any, ...] | None = None  # what `_judged_dofs` was made for
+        self._judged = (np.zeros(0, dtype=np.intp), np.zeros(0, dtype=np.intp))
         self.skipped_s = 0.0       # simulated time coasted, s
         self.skipped_steps = 0     # physics steps not taken
 
@@ -181,7 +186,7 @@ class Quiescence:
         n, before = self._snap
         if len(img.changes) != n or not self._unchanged(before):
             return False
-        if not all(g.still() for g in self._grippers):   # a cup's vacuum building up
+        if not all(b.still() for b in self._blocks):   # e.g. a cup's vacuum building up
             return False
         return self.still()
 
@@ -206,7 +211,7 @@ class Quiescence:
         """Every dof at rest within tolerance, but the spindles and the moving slides that
         their twins step (see the module docstring)."""
         self._moving_slides = []
-        if not self._still_but_twins():
+        if not self._still_but_twins_memo():
             return False
         if not self.use_twins:
             return True
@@ -220,6 +225,43 @@ class Quiescence:
                 return False
         self._moving_slides = moving
         return True
+
+    def _still_but_twins_memo(self) -> bool:
+        """`_still_but_twins`, recomputed only when one of its inputs changed.
+
+        Over a coasted halt those inputs stay bit-identical scan after scan (coasting writes
+        nothing but the clock and the twins' trees, whose speeds the test leaves out unless a
+        twin is missing), so the test is made once instead of every scan.
+        """
+        d = self.d
+        vel_dofs, acc_dofs = self._judged_dofs()
+        key = (self._qvel.take(vel_dofs).tobytes(), self._qacc.take(acc_dofs).tobytes(),
+               self._tree_awake.tobytes(), d.contact.geom[:d.ncon].tobytes(),
+               tuple(None if g.held is None else g.held.body for g in self._grippers),
+               self.use_twins, self.vel_tol, self.acc_tol, tuple(self._spindles))
+        if key != self._memo_key:
+            self._memo = self._still_but_twins()
+            self._memo_key = key
+        return self._memo
+
+    def _judged_dofs(self) -> tuple[np.ndarray, np.ndarray]:
+        """The dofs whose speed, and those whose acceleration, `_still_but_twins` can judge: all
+        but the spindles' speeds, and with the twins on, neither of the twinned trees' dofs."""
+        key = (self.use_twins, tuple(self._spindles))
+        if self._judged_key != key:
+            nv = self.m.nv
+            free_vel = {dof for dof, _, _ in self._spindles}
+            free_acc: set[int] = set()
+            if self.use_twins:
+                free_acc = {dof for (dof, _, _), tw in zip(self._spindles, self._twins)
+                            if tw is not None}
+                slides = {tw.dof for tw in self._slides}
+                free_vel |= slides
+                free_acc |= slides
+            self._judged = (np.array([i for i in range(nv) if i not in free_vel], dtype=np.intp),
+                            np.array([i for i in range(nv) if i not in free_acc], dtype=np.intp))
+            self._judged_key = key
+        return self._judged
 
     def _still_but_twins(self) -> bool:
         """`still` for every dof but those of the twins' trees (the spindles always; the doors
