@@ -281,10 +281,11 @@ class DHRobot:
 
     # ----------------------------------------------------------------------------- inverse
     def ik(self, T: ArrayLike, q_near: ArrayLike | None = None) -> list[NDArray[np.float64]]:
-        """Every closed-form solution for world_T_tool = T (Pieper's case); see ik_pieper."""
-        from cell.kinematics.ik_pieper import ik_pieper
+        """Every closed-form solution for world_T_tool = T: Pieper's case for six revolute joints
+        (ik_pieper), kinematic decoupling with prismatic joints (ik_decoupled)."""
+        from cell.kinematics.ik_decoupled import ik_closed_form
 
-        return ik_pieper(self, T, q_near)
+        return ik_closed_form(self, T, q_near)
 
     def ik_numeric(
         self,
