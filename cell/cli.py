@@ -1,4 +1,4 @@
-"""The `workcell` command line: run, sweep, check, sequence, replay, robot demo.
+"""The `workcell` command line: run, sweep, check, sequence, replay, robot demo, robot workvolume.
 
 Every `CellError` becomes one line on stderr and exit code 2; no traceback reaches the user for
 bad input.
@@ -68,6 +68,11 @@ def _parser() -> argparse.ArgumentParser:
     robot_sub = robot.add_subparsers(dest="robot_command", required=True, metavar="ROBOT_COMMAND")
     demo = robot_sub.add_parser("demo", help="move arm6 through a taught program and print it")
     demo.add_argument("--motion", choices=("slew", "joint", "linear"), default="joint")
+    wv = robot_sub.add_parser("workvolume", help="a robot configuration's work volume and reach")
+    wv.add_argument("--kind", choices=("arm6", "polar", "cylindrical", "cartesian"),
+                    help="the configuration (default: all four)")
+    wv.add_argument("--png", metavar="PATH", help="draw the side and top views of the envelope")
+    wv.add_argument("--rrd", metavar="PATH", help="write the envelope as a Rerun recording")
     return p
 
 
@@ -102,6 +107,10 @@ def _dispatch(args: argparse.Namespace) -> int:
     if args.command == "replay":
         from cell.recording.replay import replay
         replay(Path(args.path), web=args.web, port=args.port)
+        return 0
+    if args.command == "robot" and args.robot_command == "workvolume":
+        from cell.workvolume import robot_workvolume
+        print(robot_workvolume(args.kind, args.png, args.rrd))
         return 0
     if args.command == "robot":
         from cell.demo import robot_demo
