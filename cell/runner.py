@@ -16,7 +16,7 @@ import numpy as np
 from cell.analytic import analytic_cycle
 from cell.build.cellmap import CellMap, compile_cell
 from cell.build.program import Program, build_program
-from cell.kinematics.arm6 import load_arm6
+from cell.kinematics.robot_kinds import kind_spec
 from cell.report import build_report
 from cell.scenario import Scenario, load
 from cell.signals import SignalImage
@@ -81,7 +81,7 @@ def build_cell(scenario: Scenario, recorder=None) -> Cell:
             recorder.event(t, level, kind, detail)
 
     plant = Plant(cmap, scenario, log, home_q=program.points["home"])
-    spec = load_arm6()
+    spec = kind_spec(scenario.robot.kind)
     rs = scenario.robot
     robot = RobotController(
         rs.name, program.robot, spec.vmax * rs.joint_speed, spec.amax * rs.joint_accel,

@@ -18,11 +18,13 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from cell.build.dh_model import robot_spec
 from cell.build.frames import yaw_quat
 from cell.build.safety_layout import add_safety
 from cell.devices import attach_device
 from cell.devices.fence import POST_SIDE_M as FENCE_POST_M
 from cell.errors import ModelError, ScenarioError
+from cell.kinematics.robot_kinds import CONFIGURATIONS
 from cell.scenario import Scenario
 
 MODELS_DIR = Path(__file__).resolve().parents[2] / "models"
@@ -132,7 +134,11 @@ def _add_robot(spec: mujoco.MjSpec, scenario: Scenario) -> None:
                                 pos=[base[0], base[1], h],
                                 size=[PEDESTAL_HALF_XY_M, PEDESTAL_HALF_XY_M, h],
                                 rgba=[0.3, 0.3, 0.32, 1])
-    _add_device(spec, robot.model, robot.name, base, robot.base_yaw_deg)
+    if robot.kind in CONFIGURATIONS:     # built from its DH table (cell.build.dh_model)
+        attach_device(spec, robot_spec(robot.kind), f"{robot.name}/", pos=tuple(base),
+                      quat=tuple(yaw_quat(np.radians(robot.base_yaw_deg))))
+    else:
+        _add_device(spec, robot.model, robot.name, base, robot.base_yaw_deg)
     kind, _ = GRIPPERS[scenario.gripper.kind]
     flange = spec.site(f"{robot.name}/flange")
     if flange is None:

@@ -174,7 +174,7 @@ def map_cell(model: mujoco.MjModel, scenario: Scenario) -> CellMap:
         robot_qpos=model.jnt_qposadr[joints].copy(),
         robot_dof=model.jnt_dofadr[joints].copy(),
         robot_act=np.array(acts),
-        robot_bodies=_subtree(model, _id(model, B, f"{r}/arm6")),
+        robot_bodies=_subtree(model, _id(model, B, f"{r}/{scenario.robot.kind}")),
         tcp_site=_id(model, S, f"{r}/tcp"),
         flange_site=_id(model, S, f"{r}/flange"),
         tools=tools,

@@ -21,7 +21,9 @@ from cell.build.assemble import part_half_extents
 from cell.build.cellmap import CellMap, MachineMap, site_pose
 from cell.build.frames import pose, rot_x, rot_z
 from cell.errors import ScenarioError, UnreachableError
-from cell.kinematics import DHRobot, arm6_robot
+from cell.kinematics import DHRobot
+from cell.kinematics.robot_kinds import kind_robot, kind_spec
+from cell.kinematics.work_volume import reach_text
 from cell.scenario import Scenario
 from controllers.robot_jobs import Job, Move
 from controllers.sequences import machine_job
@@ -65,16 +67,21 @@ def _down(yaw: float) -> np.ndarray:
 def cell_home(scenario: Scenario, cmap: CellMap) -> np.ndarray:
     """Home in the cell: the scenario's `robot.home_deg`, else the model's home keyframe turned
     about J1 by `robot.home_yaw_deg` (away from the stations, so home is clear of every device)."""
+    prismatic = np.array(kind_spec(scenario.robot.kind).prismatic)
     if scenario.robot.home_deg:
-        return np.radians(np.array(scenario.robot.home_deg, dtype=float))
+        values = np.array(scenario.robot.home_deg, dtype=float)
+        return np.where(prismatic, values / 1000.0, np.radians(values))   # mm for a slide
     q = cmap.home_q.copy()
-    q[0] = np.radians(scenario.robot.home_yaw_deg)
+    if not prismatic[0]:     # J1 turns about the vertical (not a gantry's X slide)
+        q[0] = np.radians(scenario.robot.home_yaw_deg)
     return q
 
 
-def robot_base(cmap: CellMap, data: mujoco.MjData, robot_name: str) -> np.ndarray:
-    """world_T_base of the robot from the compiled model (its root body frame)."""
-    body = mujoco.mj_name2id(cmap.model, mujoco.mjtObj.mjOBJ_BODY, f"{robot_name}/arm6")
+def robot_base(cmap: CellMap, data: mujoco.MjData, robot_name: str,
+               root: str = "arm6") -> np.ndarray:
+    """world_T_base of the robot from the compiled model (its root body `root`, the mounting
+    frame: frame 0 of arm6's DH table; of the others' tables through mount_T_frame0)."""
+    body = mujoco.mj_name2id(cmap.model, mujoco.mjtObj.mjOBJ_BODY, f"{robot_name}/{root}")
     T = np.eye(4)
     T[:3, :3] = data.xmat[body].reshape(3, 3)
     T[:3, 3] = data.xpos[body]
@@ -86,11 +93,12 @@ def build_program(scenario: Scenario, cmap: CellMap) -> Program:
     m = cmap.model
     data = mujoco.MjData(m)
     mujoco.mj_kinematics(m, data)
-    world_T_base = robot_base(cmap, data, scenario.robot.name)
+    kind = scenario.robot.kind
+    world_T_base = robot_base(cmap, data, scenario.robot.name, kind)
     world_T_flange = site_pose(data, cmap.flange_site)
     tools = {name: np.linalg.inv(world_T_flange) @ site_pose(data, t.tcp_site)
              for name, t in cmap.tools.items()}
-    robot = arm6_robot(base=world_T_base, tool=tools["gA"])
+    robot = kind_robot(kind, world_T_mount=world_T_base, tool=tools["gA"])
     half = part_half_extents(scenario)
     # Where the TCP holds the part, above its centre: fingers grip it at mid-height, a vacuum cup
     # at its top face, pressed on by CUP_PRESS_M.
@@ -136,8 +144,9 @@ def build_program(scenario: Scenario, cmap: CellMap) -> Program:
         keys[f"slot{k}"] = keys[f"slot{k}_above"] = "pallet.xyz"
 
     machines = [mmap.name for mmap in cmap.machines]
+    ref = REF_POSTURE if kind == "arm6" else cmap.home_q   # the kind's taught posture
     jobs = _teach(_jobs(scenario, len(cmap.slot_sites), machines), robot, tools, points, keys,
-                  scenario)
+                  scenario, ref)
     zones = {mmap.name: _machine_zone(cmap, data, mmap.name) for mmap in cmap.machines}
     _check_approaches_clear(scenario, cmap, points, zones)
     return Program(robot=robot, tools=tools, points=points, jobs=jobs, zones=zones)
@@ -226,7 +235,8 @@ REF_WEIGHTS = np.array([3.0, 2.0, 2.0, 1.0, 0.5, 0.2])
 
 
 def _teach(jobs: dict[str, Job], robot: DHRobot, tools: dict[str, np.ndarray],
-           points: dict[str, np.ndarray], keys: dict[str, str], scenario: Scenario) -> dict[str, Job]:
+           points: dict[str, np.ndarray], keys: dict[str, str], scenario: Scenario,
+           ref: np.ndarray = REF_POSTURE) -> dict[str, Job]:
     """Teach every Cartesian point of every job as a joint vector `<point>@<tool>`.
 
     Of the IK solutions within the joint limits (for the pose and for the pose turned half a turn
@@ -247,7 +257,8 @@ def _teach(jobs: dict[str, Job], robot: DHRobot, tools: dict[str, np.ndarray],
                 if alias not in points:
                     # A straight line continues the configuration it starts from.
                     near = prev if mv.kind == "linear" else None
-                    points[alias] = _taught(r, target, base, scenario, mv.point, job, keys, near)
+                    points[alias] = _taught(r, target, base, scenario, mv.point, job, keys, near,
+                                            ref)
                     keys[alias] = keys[mv.point]
                 mv = Move(mv.kind, alias, mv.speed)
             prev = points[mv.point]
@@ -257,10 +268,12 @@ def _teach(jobs: dict[str, Job], robot: DHRobot, tools: dict[str, np.ndarray],
 
 
 def _taught(r: DHRobot, target: np.ndarray, base: np.ndarray, scenario: Scenario, point: str,
-            job: Job, keys: dict[str, str], near: np.ndarray | None = None) -> np.ndarray:
+            job: Job, keys: dict[str, str], near: np.ndarray | None = None,
+            posture: np.ndarray = REF_POSTURE) -> np.ndarray:
     p_base = np.linalg.inv(base) @ target[:, 3]
-    ref = REF_POSTURE.copy()
-    ref[0] = np.arctan2(p_base[1], p_base[0])
+    ref = np.array(posture, dtype=float)
+    if not r.links[0].prismatic:      # J1 turned to face the point
+        ref[0] = np.arctan2(p_base[1], p_base[0]) - r.links[0].offset
     candidates, last_error = [], None
     for turn in (0.0, np.pi):
         try:
@@ -270,7 +283,8 @@ def _taught(r: DHRobot, target: np.ndarray, base: np.ndarray, scenario: Scenario
     if not candidates:
         raise ScenarioError(
             f"{scenario.source or scenario.name}: {keys[point]}: point '{point}' of job "
-            f"'{job.name}' ({job.tool}) is out of reach of {scenario.robot.name}: {last_error}")
+            f"'{job.name}' ({job.tool}) is out of reach of {scenario.robot.name} "
+            f"({scenario.robot.kind}, {reach_text(scenario.robot.kind)}): {last_error}")
     if near is not None:
         cost = [float(np.sum((q - near) ** 2)) for q in candidates]
     else:

@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 from numpy.typing import NDArray
@@ -175,3 +176,15 @@ def envelope_points(kind: str, world_T_mount: NDArray[np.float64] | None = None,
         return pts
     T = np.asarray(world_T_mount, dtype=float)
     return pts @ T[:3, :3].T + T[:3, 3]
+
+
+@lru_cache(maxsize=8)
+def reach_text(kind: str) -> str:
+    """One phrase of the wrist centre's reach, for out-of-reach messages (100 000 draws)."""
+    wv = work_volume(kind, samples=100_000)
+    (x0, x1), (y0, y1), (z0, z1) = wv.box_m
+    if kind == "cartesian":
+        return (f"work volume x {x0:.2f} .. {x1:.2f}, y {y0:.2f} .. {y1:.2f}, z {z0:.2f} .. "
+                f"{z1:.2f} m of its wrist centre about its mounting frame")
+    return (f"work volume of its wrist centre {wv.inner_m:.2f} .. {wv.reach_m:.2f} m from its "
+            f"base axis, z {z0:.2f} .. {z1:.2f} m above its base")

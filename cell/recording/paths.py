@@ -8,6 +8,7 @@ never nested under another body by accident and its world-frame transform is nev
 /                                       view coordinates (right-handed, z up, as MuJoCo)
 /world/<body>                           Transform3D of the body in the world frame
 /world/<body>/<geom>                    static shape + the geom's pose in its body frame
+/world/work_volume/<robot>              Points3D: the robot's work envelope (world frame, static)
 /robot/<robot>/joint/{q,qd,tau}/<i>     Scalars per joint i (rad, rad/s, N m)
 /robot/<robot>/tcp/path                 Points3D: the TCP position per frame (m)
 /robot/<robot>/tcp/speed                Scalars: measured TCP speed (m/s)

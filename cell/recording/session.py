@@ -6,7 +6,8 @@
    scenario but not yet the model (the model is compiled by `build_cell`). It is what the runner's
    event log and the `Simulation` see as their recorder.
 2. `attach_recorder(cell, recorder)` once the cell exists: the `Recorder` is created on the
-   compiled model, the static geometry is logged, and the initial value of every signal is kept.
+   compiled model, the static geometry and the robot's work volume (`/world/work_volume/<robot>`,
+   a point cloud of its envelope) are logged, and the initial value of every signal is kept.
 3. `Simulation.advance` calls `recorder.due(t)` and `recorder.frame(t, data)` at each servo tick:
    body poses, the robot's joints, torques, TCP position and measured TCP speed with the active
    limit, and any geom colour that changed (parts machined, the machines' status lamps).
@@ -30,9 +31,11 @@ import numpy as np
 import rerun as rr
 
 from cell.errors import RecordingError
+from cell.kinematics.robot_kinds import kind_spec
 from cell.recording.recorder import DEFAULT_RATE_HZ, Recorder
 from cell.report import cycle_times
 from cell.scenario import Scenario
+from cell.workvolume import envelope_archetype, work_volume_entity
 from controllers.statemachine import StateMachine
 
 # Contract (controllers/robot.py): `<robot>.reduced_speed` limits the TCP to 0.25 m/s, the
@@ -136,6 +139,10 @@ class CellRecorder:
         self._watched = np.array(sorted({int(g) for g in cmap.part_geoms} | set(lamps)),
                                  dtype=np.intp)
         rec.log_static_geometry(changing_colour=lamps)
+        # The robot's work volume (envelope of its wrist centre) in world coordinates.
+        kind = self.scenario.robot.kind
+        world_T_mount = cell.program.robot.base @ np.linalg.inv(kind_spec(kind).mount_T_frame0)
+        rec.log_static(work_volume_entity(self._robot), [envelope_archetype(kind, world_T_mount)])
         self._all_rgba = model.geom_rgba
         self._rgba = np.array(model.geom_rgba[self._watched])
         self._rgba_bytes = model.geom_rgba.tobytes()

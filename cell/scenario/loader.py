@@ -97,6 +97,7 @@ def _validate(data: dict[str, Any], file: str, source: str) -> Scenario:
     """The Scenario of a TOML table; errors name `file`."""
     scenario = from_dict(Scenario, data, file)
     _check_part(scenario, file)
+    scenario = _with_robot_kind(scenario, data, file)
     scenario = _with_machines(scenario, data, file)
     return dataclasses.replace(scenario, source=source)
 
@@ -118,6 +119,28 @@ def _with_machines(scenario: Scenario, data: dict[str, Any], file: str) -> Scena
                                 f"'{mc.name}' (the name of machines[{seen[mc.name]}])")
         seen[mc.name] = k
     return dataclasses.replace(scenario, machine=machines[0])
+
+
+def _with_robot_kind(scenario: Scenario, data: dict[str, Any], file: str) -> Scenario:
+    """`robot.model` follows `robot.kind` (an explicit model must be the same); a gantry and
+    the safety devices are checked against what this layout can do with them."""
+    robot = scenario.robot
+    raw = data.get("robot", {})
+    if "model" in raw and robot.model != robot.kind:
+        raise ScenarioError(f"{file}: robot.model: expected '{robot.kind}' (the model of "
+                            f"robot.kind = '{robot.kind}') or no model key, got '{robot.model}'")
+    if robot.kind == "cartesian" and scenario.layout == "robot_centred":
+        raise ScenarioError(f"{file}: robot.kind: a cartesian gantry reaches down from above and "
+                            "cannot load a machining centre through its door; expected arm6, "
+                            "cylindrical or polar for the robot_centred layout")
+    if robot.kind != "arm6" and scenario.safety.enabled:
+        raise ScenarioError(f"{file}: safety.enabled: the safety distances and brakes are "
+                            f"measured on arm6 only; expected false with robot.kind = "
+                            f"'{robot.kind}'")
+    if robot.kind != "arm6" and robot.home_deg and len(robot.home_deg) != 6:
+        raise ScenarioError(f"{file}: robot.home_deg: expected six joint values, got "
+                            f"{len(robot.home_deg)}")
+    return dataclasses.replace(scenario, robot=dataclasses.replace(robot, model=robot.kind))
 
 
 def _check_part(scenario: Scenario, file: str) -> None:

@@ -30,7 +30,10 @@ class RunSpec:
 class RobotSpec:
     """The robot: its model, where it stands and how fast its programs move it."""
     name: str = spec("r1")
-    model: str = spec("arm6", choices=("arm6",))
+    kind: str = spec("arm6", choices=("arm6", "cylindrical", "polar", "cartesian"),
+                     doc="configuration: arm6 (jointed arm), cylindrical, polar, cartesian (gantry)")
+    model: str = spec("arm6", choices=("arm6", "cylindrical", "polar", "cartesian"),
+                      doc="the robot's model in models/; equals kind (set from it when not given)")
     base_xyz: tuple[float, ...] = spec((0.0, 0.0, 0.45), length=3, doc="base frame in the world, m")
     base_yaw_deg: float = spec(0.0, lo=-360.0, hi=360.0)
     pedestal: bool = spec(True, doc="stand the robot on a pedestal below its base")
@@ -43,7 +46,8 @@ class RobotSpec:
     job_timeout_s: float = spec(30.0, lo=1.0, hi=600.0)
     home_yaw_deg: float = spec(165.0, lo=-170.0, hi=170.0,
                                doc="J1 of the home pose (the model's home keyframe otherwise)")
-    home_deg: tuple[float, ...] = spec((), doc="a taught home pose, six joint angles in degrees")
+    home_deg: tuple[float, ...] = spec((), doc="a taught home pose, six joint values: degrees, "
+                                       "or mm for a prismatic joint")
 
 
 @dataclass(frozen=True)
