@@ -16,16 +16,11 @@ import numpy as np
 from cell.errors import RecordingError
 from cell.kinematics.robot_kinds import KINDS, NOTES_NAME
 from cell.kinematics.work_volume import WorkVolume, envelope_points, work_volume
+from cell.recording.paths import work_volume_entity
 
 ENVELOPE_RGBA = (60, 140, 230, 90)   # the envelope's colour in Rerun (chosen)
 ENVELOPE_RADIUS_M = 0.006
 PIXEL_M = 0.02                       # pixel of the drawn silhouettes (chosen)
-
-
-def work_volume_entity(name: str) -> str:
-    """`/world/work_volume/<name>`: the envelope in world coordinates."""
-    import rerun as rr
-    return f"/world/work_volume/{rr.escape_entity_path_part(name)}"
 
 
 def envelope_archetype(kind: str, world_T_mount: np.ndarray | None = None):

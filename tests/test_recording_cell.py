@@ -11,6 +11,7 @@ import subprocess
 from collections import Counter
 from pathlib import Path
 
+import mujoco
 import numpy as np
 import pytest
 
@@ -79,6 +80,7 @@ def expected_entities(cell) -> set[str]:
               if m.geom_bodyid[g] != 0}
     robot = {paths.joint_entity("r1", q, i) for q in ("q", "qd", "tau") for i in range(6)}
     robot |= {paths.tcp_entity("r1", w) for w in ("path", "speed", "speed_limit")}
+    world.add(paths.work_volume_entity("r1"))
     signals = {paths.signal_entity(n) for n in cell.image.names()}
     states = {paths.state_entity(c) for c in ("cv1", "mc1", "robot_centred",
                                               "robot_centred.pallet")}
@@ -87,6 +89,21 @@ def expected_entities(cell) -> set[str]:
 
 def test_entity_tree(run: dict) -> None:
     assert run["rec"].entities == expected_entities(run["cell"])
+
+
+def test_work_volume_is_around_the_robot_base(run: dict) -> None:
+    """The envelope points lie within arm6's reach (a1 + a2 + |(a3, d4)|, dh.toml) of the J1
+    axis through the base in the model (MuJoCo's body position)."""
+    from cell.recording.paths import work_volume_entity
+    pts = np.asarray(run["rec"].static(work_volume_entity("r1"), "Points3D:positions"),
+                     dtype=float).reshape(-1, 3)
+    m = run["cell"].cmap.model
+    data = mujoco.MjData(m)
+    mujoco.mj_kinematics(m, data)
+    base = data.xpos[m.body("r1/arm6").id]
+    radial = np.hypot(pts[:, 0] - base[0], pts[:, 1] - base[1])
+    assert len(pts) > 1000 and radial.max() <= 0.05 + 0.45 + np.hypot(0.04, 0.42) + 1e-6
+    assert radial.max() > 0.9
 
 
 def test_speed_limit_only_when_reduced_speed(run: dict) -> None:

@@ -76,6 +76,11 @@ def geom_entity(model: mujoco.MjModel, geom_id: int) -> str:
     return f"{body_entity(model, int(model.geom_bodyid[geom_id]))}/{part(geom_name(model, geom_id))}"
 
 
+def work_volume_entity(robot: str) -> str:
+    """`/world/work_volume/<robot>`: the robot's work envelope as points in the world frame."""
+    return f"{WORLD}/work_volume/{part(robot)}"
+
+
 def joint_entity(robot: str, quantity: str, index: int) -> str:
     """`/robot/<robot>/joint/<quantity>/<index>` with quantity in q, qd, tau."""
     return f"{ROBOT}/{part(robot)}/joint/{quantity}/{index}"

@@ -35,7 +35,8 @@ from cell.kinematics.robot_kinds import kind_spec
 from cell.recording.recorder import DEFAULT_RATE_HZ, Recorder
 from cell.report import cycle_times
 from cell.scenario import Scenario
-from cell.workvolume import envelope_archetype, work_volume_entity
+from cell.recording.paths import work_volume_entity
+from cell.workvolume import envelope_archetype
 from controllers.statemachine import StateMachine
 
 # Contract (controllers/robot.py): `<robot>.reduced_speed` limits the TCP to 0.25 m/s, the
