@@ -9,9 +9,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+import mujoco
 import numpy as np
 import pytest
 
+from cell.build.cellmap import compile_cell
+from cell.build.program import cell_home
 from cell.errors import ScenarioError
 from cell.runner import Cell, build_cell, run_cell, scenario_with
 from cell.scenario import load
@@ -79,7 +82,8 @@ def test_the_configured_robot_is_the_one_built(kind_run: KindRun) -> None:
     cell = kind_run.cell
     kind = cell.scenario.robot.kind
     m = cell.cmap.model
-    slides = [m.jnt_type[m.joint(f"r1/joint{i}").id] == 2 for i in range(1, 7)]   # mjJNT_SLIDE
+    slides = [m.jnt_type[m.joint(f"r1/joint{i}").id] == mujoco.mjtJoint.mjJNT_SLIDE
+              for i in range(1, 7)]
     assert cell.program.robot.name == kind
     assert slides == [lk.prismatic for lk in cell.program.robot.links] and any(slides)
 
@@ -130,3 +134,9 @@ def test_station_out_of_reach_names_the_work_volume(tmp_path) -> None:
     path = _write(tmp_path, 'kind = "cylindrical"', "[pallet]\nxyz = [0.0, 1.3, 0.0]\n")
     with pytest.raises(ScenarioError, match="pallet.xyz.*work volume"):
         build_cell(load(path))
+
+
+def test_home_deg_takes_millimetres_for_a_slide(tmp_path) -> None:
+    scenario = load(_write(tmp_path, 'kind = "cylindrical"\nhome_deg = [165.0, 400.0, 300.0, 0.0, 90.0, 0.0]'))
+    q = cell_home(scenario, compile_cell(scenario))
+    assert q == pytest.approx([np.radians(165.0), 0.40, 0.30, 0.0, np.radians(90.0), 0.0])

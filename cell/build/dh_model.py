@@ -85,7 +85,7 @@ def build_robot_spec(table: RobotTable) -> mujoco.MjSpec:
                     size=[0.01, 0.01, 0.01], rgba=[1.0, 0.2, 0.2, 1.0])
     parent.add_site(name="tcp", pos=place[:3, 3].tolist(), quat=mat_to_quat(place[:3, :3]).tolist(),
                     size=[0.01, 0.01, 0.01], rgba=[0.2, 1.0, 0.2, 1.0])
-    for pair in add_shapes(spec, table, bodies, visual, collision):
+    for pair in add_shapes(table, bodies, visual, collision):
         spec.add_exclude(bodyname1=pair[0], bodyname2=pair[1])
     for i in range(1, table.n + 1):
         for what, kind in (("pos", mujoco.mjtSensor.mjSENS_JOINTPOS),
