@@ -11,6 +11,7 @@ from typing import Any
 
 from cell.analytic import analytic_cycle
 from cell.compose.cell import Cell, build_cell
+from cell.payload_report import payload_section
 from cell.report import build_report
 from cell.scenario import Scenario, load
 from cell.fault_report import faults_section
@@ -54,6 +55,9 @@ def make_report(cell: Cell, wall_time_s: float) -> dict[str, Any]:
     if cell.safety is not None:
         extra["safety"] = cell.safety.report(sim_t, cell.plant.ledger.counts()["parts_completed"])
     extra["faults"] = faults_section(cell)
+    check = cell.payload_check
+    extra["payload"] = payload_section(cell.robot.load_log, check.payload if check else None,
+                                       check.rated if check else [])
     return build_report(scenario=cell.scenario.name, ledger=cell.plant.ledger, sim_time_s=sim_t,
                         wall_time_s=wall_time_s, utilization=cell.controllers.utilization(sim_t),
                         interlock_waits_s=waits, analytic_cycle_time_s=analytic,

@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 
 from cell.build.cellmap import CellMap, compile_cell
+from cell.build.payload import cell_payload_check
 from cell.build.program import Program, build_program
 from cell.build.safety_layout import WATCH_GROUPS, watch_groups
 from cell.compose.safety import CellSafety, build_safety
@@ -22,6 +23,7 @@ from cell.signals import SignalImage
 from cell.sim.faults import FaultInjector
 from cell.sim.loop import Simulation
 from cell.sim.plant import Plant
+from cell.trajectory.payload_check import PayloadCheck
 from controllers.cell_controller import CellConfig
 from controllers.fault_config import FaultConfig
 from controllers.machine import MachineConfig
@@ -44,6 +46,7 @@ class Cell:
     sim: Simulation
     events: list[dict[str, Any]] = field(default_factory=list)
     safety: CellSafety | None = None   # when [safety] is enabled
+    payload_check: PayloadCheck | None = None   # the robot's payload check (cell.build.payload)
 
 
 def _watch(cmap: CellMap) -> tuple[np.ndarray, dict[int, str]]:
@@ -78,11 +81,13 @@ def build_cell(scenario: Scenario, recorder=None) -> Cell:
     plant = Plant(cmap, scenario, log, home_q=program.points["home"])
     spec = kind_spec(scenario.robot.kind)
     rs = scenario.robot
+    check = cell_payload_check(scenario, cmap, program)
     robot = RobotController(
         rs.name, program.robot, spec.vmax * rs.joint_speed, spec.amax * rs.joint_accel,
         program.points, program.jobs, tools=program.tools, tcp_speed_mps=rs.tcp_speed_mps,
         tcp_accel_mps2=rs.tcp_accel_mps2, path_rate_hz=scenario.run.path_rate_hz, home="home",
-        zones=program.zones, timeout_s=rs.job_timeout_s, q_initial=program.points["home"])
+        zones=program.zones, timeout_s=rs.job_timeout_s, q_initial=program.points["home"],
+        move_check=check.fit)
     variant = "double" if scenario.gripper.kind == "double" else "single"
     machines = scenario.all_machines
     cell_cfg = CellConfig(robot=rs.name, machine=machines[0].name,
@@ -115,4 +120,5 @@ def build_cell(scenario: Scenario, recorder=None) -> Cell:
                      path_rate_hz=scenario.run.path_rate_hz, source=scenario.source or scenario.name,
                      watch=_watch(cmap), recorder=recorder, io_blocks=io_blocks,
                      skip_quiescent=scenario.run.skip_quiescent, motion=robot)
-    return Cell(scenario, cmap, program, plant, image, controllers, robot, sim, events, safety)
+    return Cell(scenario, cmap, program, plant, image, controllers, robot, sim, events, safety,
+                check)

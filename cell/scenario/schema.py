@@ -48,6 +48,10 @@ class RobotSpec:
                                doc="J1 of the home pose (the model's home keyframe otherwise)")
     home_deg: tuple[float, ...] = spec((), doc="a taught home pose, six joint values: degrees, "
                                        "or mm for a prismatic joint")
+    rated_torque_fraction: float = spec(1.0, lo=0.05, hi=1.0,
+                                        doc="share of each joint's rated torque (the model's "
+                                        "dh.toml torque_nm) a move may use: the payload check "
+                                        "slows moves to fit it; below 1 for weaker drives")
 
 
 @dataclass(frozen=True)
