@@ -117,3 +117,23 @@ def test_servo_lags_are_equal(kind: str) -> None:
     """kv + damping = kp T with the same lag T on every joint (the rule of models/arm6)."""
     lags = [(s.kv + s.damping) / s.kp for s in load_table(kind).servos]
     assert np.allclose(lags, 0.014, atol=0.0005)
+
+
+def test_rne_of_the_table_equals_mujoco_inverse_dynamics(kind: str) -> None:
+    """DHRobot.rne on the table's link masses (DH frames) = mj_inverse on the model built from
+    the same table, plus the joints' armature and viscous damping (MuJoCo adds both), to 1e-6."""
+    spec = robot_spec(kind)
+    spec.option.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    t = load_table(kind)
+    robot = kind_robot(kind)
+    armature = np.array([s.armature for s in t.servos])
+    damping = np.array([s.damping for s in t.servos])
+    rng = np.random.default_rng(zlib.crc32(f"rne {kind}".encode()))
+    for q in _random_qs(kind, 10):
+        qd, qdd = rng.normal(size=t.n), rng.normal(size=t.n)
+        data.qpos[:], data.qvel[:], data.qacc[:] = q, qd, qdd
+        mujoco.mj_inverse(model, data)
+        tau = robot.rne(q, qd, qdd, gravity=model.opt.gravity) + armature * qdd + damping * qd
+        assert np.allclose(tau, data.qfrc_inverse, atol=1e-6)

@@ -20,6 +20,7 @@ from cell.build.program import CUP_PRESS_M, Program
 from cell.kinematics.arm6 import load_arm6
 from cell.kinematics.arm6_dynamics import arm6_dynamic_robot
 from cell.kinematics.payload import Payload, combine
+from cell.kinematics.robot_kinds import kind_spec
 from cell.scenario import Scenario
 from cell.trajectory.payload_check import PayloadCheck
 
@@ -74,8 +75,13 @@ def cell_payload(scenario: Scenario, cmap: CellMap, program: Program) -> Payload
 def cell_payload_check(scenario: Scenario, cmap: CellMap, program: Program) -> PayloadCheck:
     """The payload check of the cell's robot: arm6's link dynamics (arm6.xml) with its base in
     the world, the rated torques of models/arm6/dh.toml times `robot.rated_torque_fraction`,
-    the gripper and part(s) at the flange, gravity of the compiled model."""
-    robot = arm6_dynamic_robot(base=program.robot.base)
-    rated = load_arm6().torque * scenario.robot.rated_torque_fraction
+    the gripper and part(s) at the flange, gravity of the compiled model. Another `robot.kind`
+    brings its own link dynamics and rated torques (forces) from its dh.toml."""
+    if scenario.robot.kind == "arm6":
+        robot = arm6_dynamic_robot(base=program.robot.base)
+        rated = load_arm6().torque * scenario.robot.rated_torque_fraction
+    else:
+        robot = program.robot      # its DHLinks carry the masses of models/<kind>/dh.toml
+        rated = kind_spec(scenario.robot.kind).torque * scenario.robot.rated_torque_fraction
     return PayloadCheck(robot, rated, cell_payload(scenario, cmap, program),
                         gravity=np.array(cmap.model.opt.gravity))

@@ -6,7 +6,8 @@ Tz(d_i) Tx(a_i) Rx(alpha_i)); a revolute joint gives its limits in degrees (`qli
 `vmax_deg_s`, `amax_deg_s2`, `torque_nm`, `home_deg`), a prismatic one (`type = "prismatic"`, the
 variable added to d) in metres (`qlim_m`, `vmax_m_s`, `amax_m_s2`, `force_n`, `home_m`). Each link
 also gives its mass, centre of mass in its own DH frame i, principal inertia about it, the servo
-gains and a radius for its drawn and collision shapes. `[mount]` places DH frame 0 in the
+gains and a radius for its drawn and collision shapes; the DHLinks carry the mass, centre of mass
+and inertia (m, r, I) for the dynamics. `[mount]` places DH frame 0 in the
 robot's mounting frame (the root body of its MuJoCo model). Everything in SI units after loading.
 """
 
@@ -123,21 +124,23 @@ def _link(table: Any, where: str) -> tuple[DHLink, dict[str, Any]]:
     home = _number(table[sfx[4]], f"{where}.{sfx[4]}") * u
     if not lo * u <= home <= hi * u:
         raise ModelError(f"{where}.{sfx[4]}: expected a value within qlim, got {table[sfx[4]]}")
-    link = DHLink(d=_number(table["d"], f"{where}.d"), a=_number(table["a"], f"{where}.a"),
-                  alpha=_number(table["alpha_deg"], f"{where}.alpha_deg") * _DEG,
-                  offset=_number(table["offset_deg"], f"{where}.offset_deg") * _DEG,
-                  prismatic=prismatic)
     inertia = _vector(table["inertia_kgm2"], f"{where}.inertia_kgm2", 3)
     if min(inertia) <= 0.0:
         raise ModelError(f"{where}.inertia_kgm2: expected three positive moments, got {inertia}")
+    mass = _number(table["mass_kg"], f"{where}.mass_kg", True)
+    com = _vector(table["com_m"], f"{where}.com_m", 3)
+    # The link's dynamics in its DH frame i (standard DH), as DHLink takes them.
+    link = DHLink(d=_number(table["d"], f"{where}.d"), a=_number(table["a"], f"{where}.a"),
+                  alpha=_number(table["alpha_deg"], f"{where}.alpha_deg") * _DEG,
+                  offset=_number(table["offset_deg"], f"{where}.offset_deg") * _DEG,
+                  prismatic=prismatic, m=mass, r=com, I=np.diag(inertia))
     values = {
         "qlim": (lo * u, hi * u),
         "vmax": _number(table[f"vmax{sfx[1]}"], f"{where}.vmax{sfx[1]}", True) * u,
         "amax": _number(table[f"amax{sfx[2]}"], f"{where}.amax{sfx[2]}", True) * u,
         "torque": _number(table[sfx[3]], f"{where}.{sfx[3]}", True),
         "home": home,
-        "inertia": LinkInertia(_number(table["mass_kg"], f"{where}.mass_kg", True),
-                               _vector(table["com_m"], f"{where}.com_m", 3), inertia),
+        "inertia": LinkInertia(mass, com, inertia),
         "servo": ServoGains(*(_number(table[k], f"{where}.{k}", k in ("kp", "kv"))
                               for k in ("kp", "kv", "armature", "damping"))),
         "radius": _number(table["radius_m"], f"{where}.radius_m", True),
