@@ -21,10 +21,10 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import NDArray
 
 from cell.errors import ModelError
-from cell.kinematics.dh import DHLink, DHRobot
+from cell.kinematics.dh import DHLink
 from cell.kinematics.transforms import rotx, roty, rotz
 
 _DEG = math.pi / 180.0
@@ -191,10 +191,3 @@ def load_robot_table(path: Path | str) -> RobotTable:
         inertias=tuple(r["inertia"] for r in rows), servos=tuple(r["servo"] for r in rows),
         radii=tuple(r["radius"] for r in rows),
         mount_T_frame0=_readonly(_mount(data.get("mount"), f"{path}: mount")), source=path)
-
-
-def table_robot(table: RobotTable, world_T_mount: ArrayLike = np.eye(4),
-                tool: ArrayLike = np.eye(4)) -> DHRobot:
-    """The DHRobot of a table: base = world_T_mount @ mount_T_frame0, tool = flange_T_tool."""
-    base = np.asarray(world_T_mount, dtype=float) @ table.mount_T_frame0
-    return DHRobot(table.links, base=base, tool=tool, qlim=np.array(table.qlim), name=table.name)
