@@ -18,6 +18,7 @@ from cell.build.program import cell_home
 from cell.errors import ScenarioError
 from cell.runner import Cell, build_cell, run_cell, scenario_with
 from cell.scenario import load
+from controllers.sequences import machine_job
 
 PARTS = 2
 GRASP_TCP_TOL_M = 0.002     # TCP at the taught point when the grasp is sensed (robot at rest)
@@ -92,11 +93,13 @@ def test_tcp_is_at_the_taught_point_when_the_grasp_is_sensed(kind_run: KindRun) 
     points = kind_run.cell.program.points
     # The job selected at that scan: the one that closed the gripper, or the retract the cell
     # controller selects in the same scan; either way the robot still stands at the point.
-    taught = {"pick": points["pick"][:3, 3], "unload": points["mc_fixture"][:3, 3]}
-    seen = {job.removesuffix("_retract") for job, _ in kind_run.grasps}
-    assert seen == {"pick", "unload"}
+    mc = kind_run.cell.scenario.machine.name
+    taught = {"pick": points["pick"][:3, 3],
+              machine_job("unload", mc, 1): points[machine_job("mc_fixture", mc, 1)][:3, 3]}
+    seen = {job.replace("_retract", "") for job, _ in kind_run.grasps}
+    assert seen == set(taught)
     for job, tcp in kind_run.grasps:
-        point = taught[job.removesuffix("_retract")]
+        point = taught[job.replace("_retract", "")]
         assert np.linalg.norm(tcp - point) < GRASP_TCP_TOL_M, (job, tcp, point)
 
 

@@ -15,7 +15,8 @@ import numpy as np
 import pytest
 
 from cell.build.dh_model import robot_spec
-from cell.kinematics.robot_kinds import CONFIGURATIONS, MODELS_DIR, kind_robot, load_table
+from cell.kinematics.robot_kinds import CONFIGURATIONS, kind_robot, load_table
+from cell.paths import MODELS_DIR
 
 FK_TOL = 1e-9
 HOLD_TOL = 1e-3       # home held within 1 mrad / 1 mm after 1 s under gravity compensation

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from cell.cli import main
-from cell.kinematics.robot_kinds import MODELS_DIR
+from cell.paths import MODELS_DIR
 from cell.kinematics.work_volume import envelope_points, exact_volume_m3, work_volume
 
 SAMPLED_TOL = 0.02    # sampled volume within 2 % of the exact one (measured: 0.3-0.9 %)

@@ -24,7 +24,8 @@ import numpy as np
 
 from cell.build.dh_shapes import RGBA, add_shapes
 from cell.build.frames import mat_to_quat
-from cell.kinematics.robot_kinds import CONFIGURATIONS, MODELS_DIR, load_table
+from cell.kinematics.robot_kinds import CONFIGURATIONS, load_table
+from cell.paths import MODELS_DIR
 from cell.kinematics.robot_table import RobotTable
 
 TIMESTEP_S = 0.002        # as models/arm6 and the cell

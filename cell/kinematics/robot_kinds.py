@@ -14,13 +14,12 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-import cell
 from cell.errors import ModelError
 from cell.kinematics.arm6 import load_arm6
 from cell.kinematics.dh import DHLink, DHRobot
 from cell.kinematics.robot_table import RobotTable, load_robot_table
+from cell.paths import model_path
 
-MODELS_DIR: Path = Path(cell.__file__).resolve().parents[1] / "models"
 CONFIGURATIONS = ("polar", "cylindrical", "cartesian")   # built from their DH tables in code
 KINDS = ("arm6",) + CONFIGURATIONS
 # How each kind is called in the notes (classification by coordinate system).
@@ -48,7 +47,7 @@ class KindSpec:
 
 def table_path(kind: str) -> Path:
     """models/<kind>/dh.toml."""
-    return MODELS_DIR / kind / "dh.toml"
+    return model_path(kind, "dh.toml")
 
 
 def load_table(kind: str) -> RobotTable:
