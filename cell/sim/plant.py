@@ -5,8 +5,8 @@ applies the output image to actuators, the belt and the grasp welds (`apply_outp
 scans MuJoCo steps. The plant also keeps the cell's accounting of parts (released, where, machined,
 finished, scrapped), which a real cell's MES would keep: it reads positions, the controllers never.
 The devices' own I/O lives in their blocks (cell.sim.blocks: the conveyor, every machining centre
-under its own name, the pallet), run in composition order; the plant holds MjData, the grippers'
-grasp welds and the part accounting between them.
+under its own name, the pallet, every gripper with its grasp welds), run in composition order; the
+plant holds MjData and the part accounting between them.
 """
 
 from __future__ import annotations
@@ -22,18 +22,15 @@ from cell.build.cellmap import CellMap
 from cell.scenario import Scenario
 from cell.sim.blocks.base import DeviceIO, SensorFrame
 from cell.sim.blocks.conveyor import ConveyorIO
+from cell.sim.blocks.gripper import GripperIO
 from cell.sim.blocks.machine import LAMP_RGBA, SPINDLE_RUNNING_RAD_S, MachineIO
 from cell.sim.blocks.pallet import PalletIO
-from cell.io_decl import gripper_signals
 from cell.sim.part_flow import FLOOR_Z_M, PartFlow
 from cell.sim.parts import FINISHED, IN_PROCESS, ArrivalSchedule, Ledger, Part
 
 __all__ = ["LAMP_RGBA", "SPINDLE_RUNNING_RAD_S", "Names", "Plant"]
 
 GRAVITY_MPS2 = 9.81
-PAD_FORCE_MIN_N = 3.0          # grasp sensed: both pads pressed at least this hard
-CUP_FORCE_MIN_N = 1.0          # vacuum ok: the cup face pressed on the part
-FINGER_OPEN_TOL_M = 0.002      # gripper "open" switch: within 2 mm of the open limit
 DROP_SETTLE_S = 1.0            # a part dropped in transfer falls this long, then goes out as scrap
 
 
@@ -42,13 +39,12 @@ class Names:
     """Device instance names of the cell."""
     robot: str
     conveyor: str
-    machine: str
     pallet: str
-    machines: tuple[str, ...] = ()   # every machining centre, the first is `machine`
+    machines: tuple[str, ...]   # every machining centre, one or several, in scenario order
 
     @property
     def all_machines(self) -> tuple[str, ...]:
-        return self.machines or (self.machine,)
+        return self.machines
 
 
 class Plant(PartFlow):
@@ -60,17 +56,13 @@ class Plant(PartFlow):
         self.d = mujoco.MjData(self.m)
         self.sc = scenario
         self.home_q = np.array(cmap.home_q if home_q is None else home_q, dtype=float)
-        self.n = Names(scenario.robot.name, scenario.conveyor.name, scenario.machine.name,
-                       scenario.pallet.name, tuple(mc.name for mc in scenario.all_machines))
+        self.n = Names(scenario.robot.name, scenario.conveyor.name, scenario.pallet.name,
+                       tuple(mc.name for mc in scenario.all_machines))
         self.log = log or (lambda t, level, kind, detail: None)
         self.half = part_half_extents(scenario)
         self.ledger = Ledger(len(cmap.part_bodies))
         self.arrivals = ArrivalSchedule(scenario.arrivals, scenario.run.seed)
         self._weight_n = scenario.part.mass_kg * GRAVITY_MPS2
-        self._tool_ramp = {name: 0.0 for name in cmap.tools}
-        self._tool_cmd = {name: False for name in cmap.tools}
-        self._held: dict[str, Part | None] = {name: None for name in cmap.tools}
-        self.air_lost: set[str] = set()   # tools without air / vacuum (cell.sim.faults)
         self._dropped: dict[int, tuple[float, str]] = {}   # part id -> (time dropped, reason)
         self._last_release_body: int | None = None
         self.frame = SensorFrame()
@@ -84,8 +76,13 @@ class Plant(PartFlow):
         self.pallet = PalletIO(scenario.pallet.name, m, d, cmap.slot_sites,
                                swap_time_s=scenario.pallet.swap_time_s, full=self._pallet_full,
                                log=lambda *a: self.log(*a))
+        # One I/O block per gripper (`gA`, and `gB` of a double gripper), in tool order.
+        self.grippers = {name: GripperIO(self.n.robot, tool, m, d, cmap.part_bodies,
+                                         cmap.part_geoms, scenario.gripper.close_time_s, self)
+                         for name, tool in cmap.tools.items()}
         # Every device block in composition order: the order they read, write and report in.
-        self.blocks: list[DeviceIO] = [self.conveyor, *self.machines, self.pallet]
+        self.blocks: list[DeviceIO] = [self.conveyor, *self.machines, self.pallet,
+                                       *self.grippers.values()]
         self.reset()
 
     # ------------------------------------------------------------------ set-up
@@ -99,8 +96,8 @@ class Plant(PartFlow):
             self._park(i)
         for mc in self.machines:
             mc.open_door()
-        for tool in c.tools.values():
-            d.ctrl[tool.actuator] = tool.ctrl_open
+        for gripper in self.grippers.values():
+            gripper.reset()
         mujoco.mj_forward(m, d)
         self.conveyor.calibrate()
         self.pallet.swap_until = None
@@ -119,16 +116,7 @@ class Plant(PartFlow):
                         if np.array_equal(qadr, np.arange(qadr[0], qadr[0] + len(qadr))) else None)
         self._ctrl_view = (d.ctrl[int(act[0]):int(act[-1]) + 1]
                            if np.array_equal(act, np.arange(act[0], act[0] + len(act))) else None)
-        # Switch thresholds as Python floats: comparing against numpy scalars gives numpy bools,
-        # which the signal image converts one by one.
-        self._finger_open_at = {name: float(tool.ctrl_open) - FINGER_OPEN_TOL_M
-                                for name, tool in c.tools.items() if not tool.vacuum}
-        r = self.n.robot
         self._fixtures = self._fixture_accounts()
-        self._tool_sig = [(name, tool, f"{r}.{name}.grasp_ok", f"{r}.{name}.open", f"{r}.{name}.close")
-                          for name, tool in c.tools.items()]
-        self._tool_inputs = tuple(sig for _, _, grasp, opened, _ in self._tool_sig
-                                  for sig in (grasp, opened))
         self._part_body_ids = [int(b) for b in c.part_bodies]   # pool index -> MuJoCo body
         ids = self._part_body_ids
         self._part_rows = (slice(ids[0], ids[-1] + 1)
@@ -154,13 +142,9 @@ class Plant(PartFlow):
         self.m.geom_rgba[self.cmap.part_geoms[i]] = RAW_RGBA
 
     def declare(self, img) -> None:
-        """Declare the plant's inputs and outputs in the signal image: every block's, then the
-        grippers'."""
+        """Declare the plant's inputs and outputs in the signal image: every block's."""
         for block in self.blocks:
             block.declare(img)
-        for tool in self.cmap.tools:
-            for sig in gripper_signals(self.n.robot, tool):
-                img.declare(sig.name, sig.kind, sig.initial, sig.doc)
 
     # ------------------------------------------------------------------ scan
     def robot_q(self) -> np.ndarray:
@@ -177,27 +161,17 @@ class Plant(PartFlow):
             self.d.ctrl[self.cmap.robot_act] = q_sp
 
     def read_inputs(self, img) -> None:
-        """Sample every sensor into the input image: the blocks', then the grippers'."""
+        """Sample every sensor into the input image, block by block."""
         frame = self.frame
-        frame.values = s = self.sensordata.tolist()
+        frame.values = self.sensordata.tolist()
         t = img.t
         for block in self.blocks:
             block.read(t, img)
-        ctrl, values = self.ctrl, []
-        for name, tool, _, _, _ in self._tool_sig:
-            values.append(self._held[name] is not None)
-            if tool.vacuum:
-                values.append(bool(ctrl[tool.actuator] <= tool.ctrl_open + 1e-9))
-            else:
-                values.append(s[tool.position_adr] >= self._finger_open_at[name])
-        img.assign(self._tool_inputs, values)
 
     def apply_outputs(self, t: float, img, scan_s: float) -> None:
-        """Apply the output image to the blocks' actuators, then the grippers and grasp welds."""
+        """Apply the output image to the blocks' actuators (the grippers last: grasp welds)."""
         for block in self.blocks:
             block.write(t, img, scan_s)
-        for name, _, _, _, close_sig in self._tool_sig:
-            self._drive_tool(t, name, bool(img[close_sig]), scan_s)
 
     def _pallet_full(self) -> bool:
         return len(self._on_pallet()) >= len(self.cmap.slot_sites)
@@ -212,41 +186,11 @@ class Plant(PartFlow):
 
     def set_air(self, tool: str, ok: bool) -> None:
         """Air (or vacuum) of gripper `tool` on or lost; lost: no grip force (cell.sim.faults)."""
-        if ok:
-            self.air_lost.discard(tool)
-        else:
-            self.air_lost.add(tool)
+        self.grippers[tool].set_air(ok)
 
     def set_belt_jam(self, jammed: bool) -> None:
         """A jammed belt moves no part while `run` is on (cell.sim.faults)."""
         self.conveyor.jammed = jammed
-
-    def _drive_tool(self, t: float, name: str, close: bool, scan_s: float) -> None:
-        """Ramp the gripper command; weld a part once the grasp is sensed, release on open."""
-        tool = self.cmap.tools[name]
-        ramp_step = scan_s / max(self.sc.gripper.close_time_s, 1e-6)
-        x = self._tool_ramp[name]
-        grip = close and name not in self.air_lost   # air loss: no grip force, whatever the valve
-        x = min(1.0, x + ramp_step) if grip else 0.0   # opening is not ramped: a valve
-        self._tool_ramp[name] = x
-        self.ctrl[tool.actuator] = tool.ctrl_open + x * (tool.ctrl_closed - tool.ctrl_open)
-        if grip and self._held[name] is None:
-            part = self._sensed_part(tool)
-            if part is not None:
-                self._weld(tool, part)
-                self._held[name] = part
-                part.where = f"robot:{name}"
-                part.state = IN_PROCESS
-        elif not grip and self._held[name] is not None:
-            part = self._held[name]
-            self.d.eq_active[tool.welds[part.body]] = 0
-            self._held[name] = None
-            part.where = "released"
-            if close:   # lost, not released: physics drops it; it goes out as scrap
-                part.where = "dropped"
-                self._dropped[part.id] = (t, f"dropped in transfer: {self.n.robot}.{name} lost "
-                                             "its grip (air loss)")
-                self.log(t, "WARN", "part_dropped", f"part {part.id} lost by {self.n.robot}.{name}")
 
     def _settle_drops(self, t: float) -> None:
         """Scrap each dropped part once it has fallen `DROP_SETTLE_S` (or reached the floor)."""
@@ -257,41 +201,24 @@ class Plant(PartFlow):
                 del self._dropped[pid]
                 self.scrap(t, part, reason)
 
-    def _sensed_part(self, tool) -> Part | None:
-        """The part touching the gripper's pads (all pads for fingers), if pressed hard enough."""
-        s = self.d.sensordata
-        limit = CUP_FORCE_MIN_N if tool.vacuum else PAD_FORCE_MIN_N
-        if any(s[a] < limit for a in tool.sensor_adr):
-            return None
-        touching = set()
-        part_of_geom = {int(g): i for i, g in enumerate(self.cmap.part_geoms)}
-        for k in range(self.d.ncon):
-            con = self.d.contact[k]
-            g1, g2 = int(con.geom1), int(con.geom2)
-            if g1 in tool.pad_geoms and g2 in part_of_geom:
-                touching.add(part_of_geom[g2])
-            elif g2 in tool.pad_geoms and g1 in part_of_geom:
-                touching.add(part_of_geom[g1])
-        for body in sorted(touching):
-            if body in self.ledger.by_body:
-                return self.ledger.by_body[body]
-        return None
+    # ------------------------------------------------------------------ grippers' accounts
+    def part_of_body(self, body: int) -> Part | None:
+        """The live part in pool body `body`, if any (cell.sim.blocks.gripper.PartAccounts)."""
+        return self.ledger.by_body.get(body)
 
-    def _weld(self, tool, part: Part) -> None:
-        """Activate the palm-part weld at the current relative pose (MUJOCO-NOTES pitfall)."""
-        m, d = self.m, self.d
-        eq = tool.welds[part.body]
-        palm, body = tool.palm_body, self.cmap.part_bodies[part.body]
-        R_palm = d.xmat[palm].reshape(3, 3)
-        rel_pos = R_palm.T @ (d.xpos[body] - d.xpos[palm])
-        q_inv = np.zeros(4)
-        mujoco.mju_negQuat(q_inv, d.xquat[palm])
-        rel_quat = np.zeros(4)
-        mujoco.mju_mulQuat(rel_quat, q_inv, d.xquat[body])
-        m.eq_data[eq, 0:3] = 0.0
-        m.eq_data[eq, 3:6] = rel_pos
-        m.eq_data[eq, 6:10] = rel_quat
-        m.eq_data[eq, 10] = 1.0
-        d.eq_active[eq] = 1
+    def picked(self, part: Part, holder: str) -> None:
+        """`part` held by gripper `holder`."""
+        part.where = f"robot:{holder}"
+        part.state = IN_PROCESS
+
+    def released(self, part: Part) -> None:
+        """`part` let go by its gripper's opening."""
+        part.where = "released"
+
+    def dropped(self, t: float, part: Part, holder: str, reason: str) -> None:
+        """`part` lost by gripper `holder` in transfer: it falls, then goes out as scrap."""
+        part.where = "dropped"
+        self._dropped[part.id] = (t, reason)
+        self.log(t, "WARN", "part_dropped", f"part {part.id} lost by {self.n.robot}.{holder}")
 
     # ------------------------------------------------------------------ parts

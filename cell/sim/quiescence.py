@@ -6,7 +6,8 @@ when, over the scan just run,
 - the scan changed nothing: no signal changed (the image's change log did not grow), and the plant
   wrote no state (qpos, qvel, ctrl, equality activations and belt surface velocity are
   bit-identical before and after the scan: no release, park, weld, belt or actuator command);
-- no dropped part is falling;
+- no dropped part is falling, and no vacuum cup is building up its vacuum towards its switch
+  (cell.sim.blocks.gripper: time, not motion, decides when that grasp is made);
 - every degree of freedom is still: |qvel| below `vel_tol` (rad/s or m/s) and |qacc| below
   `acc_tol`, except the spindles (one per machining centre), which may run up, down or steady
   while they touch nothing, each machine's door and clamp, which may move while clear of
@@ -120,7 +121,7 @@ class Quiescence:
         self._moving_slides: list[TreeTwin] = []   # those the coast steps (set by `still`)
         self.pending = 0                            # steps coasted, not yet flushed to twins
         self.use_twins = any(tw is not None for tw in self._twins) or bool(self._slides)
-        self._held = plant._held            # gripper -> Part held (or None), the plant's own dict
+        self._grippers = tuple(plant.grippers.values())   # their `held` Part (or None)
         self._part_dof = [int(x) for x in c.part_dof]
         self._dof_tree = np.asarray(m.dof_treeid)
         self._belt = int(c.belt_geom)
@@ -139,6 +140,8 @@ class Quiescence:
         self._snap: tuple[Any, ...] = ()
         self._memo_key: tuple[Any, ...] | None = None   # inputs of the last `_still_but_twins`
         self._memo = False
+        self._judged_key: tuple[Any, ...] | None = None  # what `_judged_dofs` was made for
+        self._judged = (np.zeros(0, dtype=np.intp), np.zeros(0, dtype=np.intp))
         self.skipped_s = 0.0       # simulated time coasted, s
         self.skipped_steps = 0     # physics steps not taken
 
@@ -181,6 +184,8 @@ class Quiescence:
             return False
         n, before = self._snap
         if len(img.changes) != n or not self._unchanged(before):
+            return False
+        if not all(g.still() for g in self._grippers):   # a cup's vacuum building up
             return False
         return self.still()
 
@@ -231,7 +236,7 @@ class Quiescence:
         vel_dofs, acc_dofs = self._judged_dofs()
         key = (self._qvel.take(vel_dofs).tobytes(), self._qacc.take(acc_dofs).tobytes(),
                self._tree_awake.tobytes(), d.contact.geom[:d.ncon].tobytes(),
-               tuple(None if p is None else p.body for p in self._held.values()),
+               tuple(None if g.held is None else g.held.body for g in self._grippers),
                self.use_twins, self.vel_tol, self.acc_tol, tuple(self._spindles))
         if key != self._memo_key:
             self._memo = self._still_but_twins()
@@ -242,7 +247,7 @@ class Quiescence:
         """The dofs whose speed, and those whose acceleration, `_still_but_twins` can judge: all
         but the spindles' speeds, and with the twins on, neither of the twinned trees' dofs."""
         key = (self.use_twins, tuple(self._spindles))
-        if getattr(self, "_judged_key", None) != key:
+        if self._judged_key != key:
             nv = self.m.nv
             free_vel = {dof for dof, _, _ in self._spindles}
             free_acc: set[int] = set()
@@ -276,7 +281,8 @@ class Quiescence:
             for tw in self._slides:   # judged by `still` once the rest is
                 v[tw.dof] = 0.0
                 loose.append((tw.dof, tw.qadr, math.inf))
-        for part in self._held.values():
+        for gripper in self._grippers:
+            part = gripper.held
             if part is not None:
                 w0 = self._part_dof[part.body] + 3
                 if float(_max(v[w0:w0 + 3])) < HELD_SPIN_TOL_RAD_S:
