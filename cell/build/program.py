@@ -30,6 +30,10 @@ from controllers.sequences import machine_job
 
 PLACE_GAP_M = 0.002         # release a part this far above the pallet board
 SEAT_GAP_M = -0.001         # ... and pressed 1 mm onto the fixture seat, so it is sensed while held
+# The DH-table robots (polar, cylindrical) press 0.1 mm: a vertical slide's servo (400 kN/m,
+# models/cylindrical/README.md) would turn 1 mm into about 400 N on the grasp, beyond the fingers'
+# 120 N hold; 0.1 mm is about 40 N, and the fixture still senses the part.
+SEAT_GAP_STIFF_M = -0.0001
 CARRY_CLEARANCE_M = 0.03    # a carried part's underside clears the fixture jaws by this
 CUP_PRESS_M = 0.0           # a vacuum cup touches the part's top face (suction acts across a 2 mm gap)
 FIXED_JAW_FACE_Y_M = -0.0255  # fixed jaw face in the machine frame (models/machining_centre)
@@ -128,7 +132,8 @@ def build_program(scenario: Scenario, cmap: CellMap) -> Program:
         names = {p: machine_job(p, mmap.name, n_mc)
                  for p in ("mc_fixture", "mc_above", "mc_approach")}
         seat, above, approach, yaw = _machine_points(m, data, mmap, clearance, half, grip,
-                                                     scenario.gripper.kind, yaw_to)
+                                                     scenario.gripper.kind, yaw_to,
+                                                     SEAT_GAP_M if kind == "arm6" else SEAT_GAP_STIFF_M)
         points[names["mc_fixture"]] = pose(_down(yaw), seat)
         points[names["mc_above"]] = pose(_down(yaw), above)
         points[names["mc_approach"]] = pose(_down(yaw), approach)
@@ -176,8 +181,8 @@ def _check_approaches_clear(scenario: Scenario, cmap: CellMap, points: dict[str,
 
 
 def _machine_points(m: mujoco.MjModel, data: mujoco.MjData, mmap: MachineMap, clearance_m: float,
-                    half: np.ndarray, grip: np.ndarray, gripper: str,
-                    yaw_to) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+                    half: np.ndarray, grip: np.ndarray, gripper: str, yaw_to,
+                    seat_gap_m: float = SEAT_GAP_M) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
     """World positions of one machine's fixture seat, the point above it and the approach point
     outside its door (all at the carry height but the seat), and the tool yaw there."""
     fixture = data.site_xpos[mmap.fixture_site].copy()
@@ -189,7 +194,7 @@ def _machine_points(m: mujoco.MjModel, data: mujoco.MjData, mmap: MachineMap, cl
     # The part is set against the fixed jaw (machine -y), not centred on the fixture site
     # (models/machining_centre/README.md); fingers close along the machine's x, clear of the jaws.
     jaw_y = FIXED_JAW_FACE_Y_M + half[1] + JAW_CLEARANCE_M
-    press = SEAT_GAP_M / 2 if gripper == "vacuum" else SEAT_GAP_M   # a cup is stiff
+    press = seat_gap_m / 2 if gripper == "vacuum" else seat_gap_m   # a cup is stiff
     seat = fixture + mc_R[:, 1] * jaw_y + [0, 0, half[2] + press] + grip
     carry_z = seat[2] + 2 * half[2] + CARRY_CLEARANCE_M
     yaw = _facing(float(np.arctan2(mc_R[1, 1], mc_R[0, 1])), yaw_to(fixture))
