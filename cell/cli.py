@@ -1,5 +1,5 @@
 """The `workcell` command line: run, sweep, check, schema, sequence, replay, robot
-demo|precision|calibrate.
+demo|precision|calibrate|workvolume.
 
 Every `CellError` becomes one line on stderr and exit code 2; no traceback reaches the user for
 bad input.
@@ -86,6 +86,11 @@ def _parser() -> argparse.ArgumentParser:
     cal.add_argument("--noise-mm", type=float, default=0.02, metavar="S",
                      help="tracker noise per axis, mm (default 0.02)")
     cal.add_argument("--json", metavar="PATH|-", help="write the figures as JSON ('-' for stdout)")
+    wv = robot_sub.add_parser("workvolume", help="a robot configuration's work volume and reach")
+    wv.add_argument("--kind", choices=("arm6", "polar", "cylindrical", "cartesian"),
+                    help="the configuration (default: all four)")
+    wv.add_argument("--png", metavar="PATH", help="draw the side and top views of the envelope")
+    wv.add_argument("--rrd", metavar="PATH", help="write the envelope as a Rerun recording")
     return p
 
 
@@ -124,6 +129,10 @@ def _dispatch(args: argparse.Namespace) -> int:
     if args.command == "replay":
         from cell.recording.replay import replay
         replay(Path(args.path), web=args.web, port=args.port, grpc_port=args.grpc_port)
+        return 0
+    if args.command == "robot" and args.robot_command == "workvolume":
+        from cell.workvolume import robot_workvolume
+        print(robot_workvolume(args.kind, args.png, args.rrd))
         return 0
     if args.command == "robot":
         return _robot(args)

@@ -17,7 +17,7 @@ from cell.build.payload import cell_payload_check
 from cell.build.program import Program, build_program
 from cell.build.safety_layout import WATCH_GROUPS, watch_groups
 from cell.compose.safety import CellSafety, build_safety
-from cell.kinematics.arm6 import load_arm6
+from cell.kinematics.robot_kinds import kind_spec
 from cell.scenario import Scenario
 from cell.signals import SignalImage
 from cell.sim.faults import FaultInjector
@@ -79,7 +79,7 @@ def build_cell(scenario: Scenario, recorder=None) -> Cell:
             recorder.event(t, level, kind, detail)
 
     plant = Plant(cmap, scenario, log, home_q=program.points["home"])
-    spec = load_arm6()
+    spec = kind_spec(scenario.robot.kind)
     rs = scenario.robot
     check = cell_payload_check(scenario, cmap, program, spec.torque)
     robot = RobotController(

@@ -8,6 +8,7 @@ never nested under another body by accident and its world-frame transform is nev
 /                                       view coordinates (right-handed, z up, as MuJoCo)
 /world/<body>                           Transform3D of the body in the world frame
 /world/<body>/<geom>                    static shape + the geom's pose in its body frame
+/world/work_volume/<robot>              Points3D: the robot's work envelope (world frame, static)
 /robot/<robot>/joint/{q,qd,tau}/<i>     Scalars per joint i (rad, rad/s, N m)
 /robot/<robot>/tcp/path                 Points3D: the TCP position per frame (m)
 /robot/<robot>/tcp/speed                Scalars: measured TCP speed (m/s)
@@ -73,6 +74,11 @@ def body_entity(model: mujoco.MjModel, body_id: int) -> str:
 def geom_entity(model: mujoco.MjModel, geom_id: int) -> str:
     """`/world/<body>/<geom>`: the geom's static shape, moved by its body's transform."""
     return f"{body_entity(model, int(model.geom_bodyid[geom_id]))}/{part(geom_name(model, geom_id))}"
+
+
+def work_volume_entity(robot: str) -> str:
+    """`/world/work_volume/<robot>`: the robot's work envelope as points in the world frame."""
+    return f"{WORLD}/work_volume/{part(robot)}"
 
 
 def joint_entity(robot: str, quantity: str, index: int) -> str:
