@@ -21,6 +21,7 @@ from cell.cli import EXIT_BAD_INPUT, main
 from cell.report import report_schema
 from cell.demo import PROGRAM, TCP_SPEED_MPS, run_demo
 from cell.scenario.loader import SCENARIOS_DIR
+from cli_helpers import one_line_error
 from controllers.sequences import table_for
 
 DEFAULT = SCENARIOS_DIR / "robot_centred.toml"
@@ -37,15 +38,6 @@ def _variant(tmp_path: Path, old: str, new: str, name: str = "bad.toml") -> Path
     path = tmp_path / name
     path.write_text(text.replace(old, new, 1))
     return path
-
-
-def _one_line_error(capsys: pytest.CaptureFixture[str], rc: int) -> str:
-    err = capsys.readouterr().err
-    assert rc == EXIT_BAD_INPUT
-    assert "Traceback" not in err
-    lines = err.strip().splitlines()
-    assert len(lines) == 1, err
-    return lines[0]
 
 
 def test_help_lists_every_command(capsys: pytest.CaptureFixture[str]) -> None:
@@ -102,7 +94,7 @@ def test_bad_scenario_is_one_line_and_exit_2(case: str, edit: tuple[str, str],
                                              words: tuple[str, ...], command: str, tmp_path: Path,
                                              capsys: pytest.CaptureFixture[str]) -> None:
     path = _variant(tmp_path, *edit)
-    line = _one_line_error(capsys, main([command, str(path), "--quiet"] if command == "run"
+    line = one_line_error(capsys, main([command, str(path), "--quiet"] if command == "run"
                                         else [command, str(path)]))
     assert str(path) in line
     for word in words:
@@ -121,21 +113,21 @@ def test_bad_file_content_is_one_line_and_exit_2(content: bytes, words: tuple[st
                                                  capsys: pytest.CaptureFixture[str]) -> None:
     path = tmp_path / "bad.toml"
     path.write_bytes(content)
-    line = _one_line_error(capsys, main(["check", str(path)]))
+    line = one_line_error(capsys, main(["check", str(path)]))
     assert str(path) in line and all(w in line for w in words)
 
 
 def test_missing_scenario_file_is_one_line_and_exit_2(tmp_path: Path,
                                                        capsys: pytest.CaptureFixture[str]) -> None:
     missing = tmp_path / "nope.toml"
-    line = _one_line_error(capsys, main(["check", str(missing)]))
+    line = one_line_error(capsys, main(["check", str(missing)]))
     assert str(missing) in line and "no such scenario file" in line
 
 
 @pytest.mark.parametrize("flag,value", [("--parts", "-1"), ("--seed", "-1"), ("--duration", "-5")])
 def test_run_flags_out_of_range_are_one_line_and_exit_2(flag: str, value: str,
                                                         capsys: pytest.CaptureFixture[str]) -> None:
-    line = _one_line_error(capsys, main(["run", "--quiet", flag, value]))
+    line = one_line_error(capsys, main(["run", "--quiet", flag, value]))
     assert flag in line and value in line
 
 
@@ -237,11 +229,11 @@ def test_schema_prints_the_report_schema_of_the_package(capsys: pytest.CaptureFi
 def test_unwritable_output_path_is_one_line_and_exit_2(flag: str, name: str, tmp_path: Path,
                                                        capsys: pytest.CaptureFixture[str]) -> None:
     target = tmp_path / "no" / "such" / "dir" / name
-    line = _one_line_error(capsys, main(["run", "--duration", "0.1", flag, str(target), "--quiet"]))
+    line = one_line_error(capsys, main(["run", "--duration", "0.1", flag, str(target), "--quiet"]))
     assert str(target) in line
 
 
 def test_replay_of_a_missing_recording_is_one_line_and_exit_2(
         tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    line = _one_line_error(capsys, main(["replay", str(tmp_path / "nope.rrd")]))
+    line = one_line_error(capsys, main(["replay", str(tmp_path / "nope.rrd")]))
     assert "nope.rrd" in line

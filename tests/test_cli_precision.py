@@ -8,17 +8,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cell.cli import EXIT_BAD_INPUT, main
+from cell.cli import main
 from cell.precision.iso9283 import pose_accuracy_m
-
-
-def _one_line_error(capsys: pytest.CaptureFixture[str], rc: int) -> str:
-    err = capsys.readouterr().err
-    assert rc == EXIT_BAD_INPUT
-    assert "Traceback" not in err
-    lines = err.strip().splitlines()
-    assert len(lines) == 1, err
-    return lines[0]
+from cli_helpers import one_line_error
 
 
 def test_precision_prints_resolution_and_every_pose(capsys: pytest.CaptureFixture[str]) -> None:
@@ -73,10 +65,10 @@ def test_calibrate_prints_before_and_after(capsys: pytest.CaptureFixture[str]) -
 ])
 def test_bad_flags_are_one_line_errors(argv: list[str], words: str,
                                        capsys: pytest.CaptureFixture[str]) -> None:
-    line = _one_line_error(capsys, main(argv))
+    line = one_line_error(capsys, main(argv))
     assert words in line
 
 
-def test_unwritable_json_is_one_line_error(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_unwritable_json_isone_line_error(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     rc = main(["robot", "precision", "--cycles", "2", "--json", str(tmp_path / "no" / "such.json")])
-    assert "cannot write" in _one_line_error(capsys, rc)
+    assert "cannot write" in one_line_error(capsys, rc)

@@ -8,7 +8,6 @@
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -18,6 +17,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from cell.errors import ModelError
+from cell.kinematics.table_file import read_table, readonly
 from cell.kinematics.dh import DHLink, DHRobot
 from cell.paths import model_path
 
@@ -27,11 +27,6 @@ DH_TOML: Path = model_path("arm6", "dh.toml")
 _LINK_KEYS = ("d", "a", "alpha_deg", "offset_deg", "qlim_deg", "vmax_deg_s", "amax_deg_s2", "torque_nm")
 _N_JOINTS = 6
 
-
-def _readonly(values: list[Any]) -> NDArray[np.float64]:
-    arr = np.array(values, dtype=float)
-    arr.flags.writeable = False
-    return arr
 
 
 @dataclass(frozen=True)
@@ -83,12 +78,7 @@ def _parse_link(table: Any, where: str) -> dict[str, Any]:
 def load_arm6(path: Path | str | None = None) -> Arm6Spec:
     """Read and check the DH table (default DH_TOML); ModelError names the file and key."""
     path = Path(path) if path is not None else DH_TOML
-    if not path.is_file():
-        raise ModelError(f"{path}: arm6 DH table not found")
-    try:
-        data = tomllib.loads(path.read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise ModelError(f"{path}: not valid TOML: {exc}") from exc
+    data = read_table(path, "arm6 DH table")
     unknown = sorted(set(data) - {"name", "link"})
     if unknown:
         raise ModelError(f"{path}: unknown keys {unknown}; expected ['name', 'link']")
@@ -107,10 +97,10 @@ def load_arm6(path: Path | str | None = None) -> Arm6Spec:
     return Arm6Spec(
         name=name,
         links=links,
-        qlim=_readonly([[r["qlim_deg"][0] * deg, r["qlim_deg"][1] * deg] for r in rows]),
-        vmax=_readonly([r["vmax_deg_s"] * deg for r in rows]),
-        amax=_readonly([r["amax_deg_s2"] * deg for r in rows]),
-        torque=_readonly([r["torque_nm"] for r in rows]),
+        qlim=readonly([[r["qlim_deg"][0] * deg, r["qlim_deg"][1] * deg] for r in rows]),
+        vmax=readonly([r["vmax_deg_s"] * deg for r in rows]),
+        amax=readonly([r["amax_deg_s2"] * deg for r in rows]),
+        torque=readonly([r["torque_nm"] for r in rows]),
         source=path,
     )
 

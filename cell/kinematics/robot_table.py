@@ -14,7 +14,6 @@ robot's mounting frame (the root body of its MuJoCo model). Everything in SI uni
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -24,6 +23,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from cell.errors import ModelError
+from cell.kinematics.table_file import read_table, readonly
 from cell.kinematics.dh import DHLink
 from cell.kinematics.transforms import rotx, roty, rotz
 
@@ -34,11 +34,6 @@ _REVOLUTE = _COMMON + ("qlim_deg", "vmax_deg_s", "amax_deg_s2", "torque_nm", "ho
 _PRISMATIC = _COMMON + ("type", "qlim_m", "vmax_m_s", "amax_m_s2", "force_n", "home_m")
 _TOP = ("name", "kind", "link", "mount")
 
-
-def _readonly(values: Any) -> NDArray[np.float64]:
-    arr = np.array(values, dtype=float)
-    arr.flags.writeable = False
-    return arr
 
 
 @dataclass(frozen=True)
@@ -165,12 +160,7 @@ def _mount(table: Any, where: str) -> NDArray[np.float64]:
 def load_robot_table(path: Path | str) -> RobotTable:
     """Read and check a configuration's dh.toml; ModelError names the file and the key."""
     path = Path(path)
-    if not path.is_file():
-        raise ModelError(f"{path}: DH table not found")
-    try:
-        data = tomllib.loads(path.read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise ModelError(f"{path}: not valid TOML: {exc}") from exc
+    data = read_table(path, "DH table")
     unknown = sorted(set(data) - set(_TOP))
     if unknown:
         raise ModelError(f"{path}: unknown keys {unknown}; expected {list(_TOP)}")
@@ -185,9 +175,9 @@ def load_robot_table(path: Path | str) -> RobotTable:
     rows = [v for _, v in parsed]
     return RobotTable(
         name=data["name"], kind=data["kind"], links=links,
-        qlim=_readonly([r["qlim"] for r in rows]), vmax=_readonly([r["vmax"] for r in rows]),
-        amax=_readonly([r["amax"] for r in rows]), torque=_readonly([r["torque"] for r in rows]),
-        home=_readonly([r["home"] for r in rows]),
+        qlim=readonly([r["qlim"] for r in rows]), vmax=readonly([r["vmax"] for r in rows]),
+        amax=readonly([r["amax"] for r in rows]), torque=readonly([r["torque"] for r in rows]),
+        home=readonly([r["home"] for r in rows]),
         inertias=tuple(r["inertia"] for r in rows), servos=tuple(r["servo"] for r in rows),
         radii=tuple(r["radius"] for r in rows),
-        mount_T_frame0=_readonly(_mount(data.get("mount"), f"{path}: mount")), source=path)
+        mount_T_frame0=readonly(_mount(data.get("mount"), f"{path}: mount")), source=path)

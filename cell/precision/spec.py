@@ -8,7 +8,6 @@ names the file and the key); lengths come out in m, angles in rad.
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -18,6 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from cell.errors import ModelError
+from cell.kinematics.table_file import read_table, readonly
 from cell.kinematics.arm6 import DH_TOML
 
 PRECISION_TOML: Path = DH_TOML.with_name("precision.toml")
@@ -41,11 +41,6 @@ class PrecisionSpec:
     cube_side_m: float                       # ISO test cube edge, m
     source: Path
 
-
-def _readonly(values: Any) -> NDArray[np.float64]:
-    arr = np.array(values, dtype=float)
-    arr.flags.writeable = False
-    return arr
 
 
 def _number(value: Any, where: str, positive: bool = False, nonnegative: bool = False) -> float:
@@ -79,12 +74,7 @@ def _keys(table: Any, expected: tuple[str, ...], where: str) -> dict[str, Any]:
 def load_precision(path: Path | str | None = None, joints: int = 6) -> PrecisionSpec:
     """Read and check a precision spec (default PRECISION_TOML) for a robot of `joints` joints."""
     path = Path(path) if path is not None else PRECISION_TOML
-    if not path.is_file():
-        raise ModelError(f"{path}: precision spec not found")
-    try:
-        data = tomllib.loads(path.read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise ModelError(f"{path}: not valid TOML: {exc}") from exc
+    data = read_table(path, "precision spec")
     _keys(data, _TOP_KEYS, str(path))
     tables = {name: _keys(data[name], keys, f"{path}: {name}") for name, keys in _TABLE_KEYS.items()}
     counts = _vector(data["encoder_counts"], joints, f"{path}: encoder_counts", positive=True)
@@ -96,15 +86,15 @@ def load_precision(path: Path | str | None = None, joints: int = 6) -> Precision
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise ModelError(f"{path}: dh_error.seed: expected a whole number >= 0, got {seed!r}")
     return PrecisionSpec(
-        encoder_counts=_readonly(counts),
-        servo_error_counts=_readonly(servo),
+        encoder_counts=readonly(counts),
+        servo_error_counts=readonly(servo),
         dh_length_error_m=_number(err["length_mm"], f"{path}: dh_error.length_mm", nonnegative=True) / 1000.0,
         dh_angle_error_rad=math.radians(_number(err["angle_deg"], f"{path}: dh_error.angle_deg",
                                                 nonnegative=True)),
         dh_error_seed=seed,
-        flange_p_point_m=_readonly(np.array(_vector(point["flange_p_mm"], 3,
+        flange_p_point_m=readonly(np.array(_vector(point["flange_p_mm"], 3,
                                                     f"{path}: measuring_point.flange_p_mm")) / 1000.0),
-        cube_centre_m=_readonly(_vector(cube["centre_m"], 3, f"{path}: test_cube.centre_m")),
+        cube_centre_m=readonly(_vector(cube["centre_m"], 3, f"{path}: test_cube.centre_m")),
         cube_side_m=_number(cube["side_m"], f"{path}: test_cube.side_m", positive=True),
         source=path,
     )
