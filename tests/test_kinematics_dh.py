@@ -8,22 +8,16 @@ import tomllib
 import numpy as np
 import pytest
 
+from kinematics_cases import BASE, TOOL
+from kinematics_cases import ROBOTS as TABLES
+
 from cell.errors import ModelError
 from cell.kinematics import DHLink, DHRobot, arm6_robot, load_arm6, rotation_log
 from cell.kinematics.arm6 import DH_TOML
-from cell.kinematics.arm_types import cylindrical_arm, planar2_arm, puma560, spherical_arm
-from cell.kinematics.transforms import rotx, roty, rotz, trans
+from cell.kinematics.arm_types import planar2_arm, puma560
 
 H = 1e-6  # finite-difference step (rad or m): truncation ~h^2, rounding ~1e-16/h
-BASE = trans(0.3, -0.2, 0.1) @ rotz(0.7) @ rotx(0.2)
-TOOL = trans(0.01, 0.02, 0.15) @ roty(0.3)
-
-ROBOTS = {
-    "arm6": lambda: arm6_robot(base=BASE, tool=TOOL),
-    "puma560": lambda: puma560(base=BASE, tool=TOOL),
-    "cylindrical": lambda: cylindrical_arm().with_base(BASE).with_tool(TOOL),
-    "spherical": lambda: spherical_arm().with_base(BASE).with_tool(TOOL),
-}
+ROBOTS = {name: TABLES[name] for name in ("arm6", "puma560", "cylindrical", "spherical")}
 
 
 def _random_q(robot: DHRobot, seed: int) -> np.ndarray:

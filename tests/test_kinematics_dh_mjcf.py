@@ -8,28 +8,14 @@ import numpy as np
 import pytest
 from dynamics_cases import random_state, with_random_dynamics
 
-from cell.kinematics import DHLink, DHRobot, Payload, arm6_robot, dh_model, dh_spec
-from cell.kinematics.arm_types import (
-    anthropomorphic_arm,
-    cartesian_arm,
-    cylindrical_arm,
-    planar2_arm,
-    planar3_arm,
-    puma560,
-    spherical_arm,
-)
-from cell.kinematics.transforms import rotx, roty, rotz, trans
+from kinematics_cases import BASE, TOOL
+from kinematics_cases import ROBOTS as TABLES
 
-BASE = trans(0.3, -0.2, 0.1) @ rotz(0.7) @ rotx(0.2)
-TOOL = trans(0.01, 0.02, 0.15) @ roty(0.3)
+from cell.kinematics import DHLink, DHRobot, Payload, dh_model, dh_spec
+from cell.kinematics.arm_types import planar2_arm, planar3_arm
 
 ROBOTS = {
-    "arm6": lambda: arm6_robot(base=BASE, tool=TOOL),
-    "puma560": lambda: puma560(base=BASE, tool=TOOL),
-    "cylindrical": lambda: cylindrical_arm().with_base(BASE).with_tool(TOOL),
-    "spherical": lambda: spherical_arm().with_base(BASE).with_tool(TOOL),
-    "cartesian": lambda: cartesian_arm().with_base(BASE).with_tool(TOOL),
-    "anthropomorphic": lambda: anthropomorphic_arm().with_tool(TOOL),
+    **TABLES,
     "planar2": lambda: planar2_arm(0.7, 0.4, base=BASE),
     "planar3": lambda: planar3_arm(0.5, 0.4, 0.2),
     # a mixed chain with offsets on both joint kinds

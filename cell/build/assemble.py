@@ -238,6 +238,16 @@ def polygons_overlap(a: np.ndarray, b: np.ndarray, tol_m: float = 1e-9) -> bool:
     return True
 
 
+def _clear_on_the_floor(file: str, key: str, device: str, xyz, yaw_deg: float, mine: np.ndarray,
+                        others: list[tuple[str, np.ndarray]]) -> None:
+    """ScenarioError naming `key` when footprint `mine` of `device` overlaps one of `others`."""
+    for what, theirs in others:
+        if polygons_overlap(mine, theirs):
+            raise ScenarioError(f"{file}: {key}: {device} at {list(xyz)} (yaw {yaw_deg:g} deg) "
+                                f"overlaps {what} on the floor; expected the footprints apart "
+                                "(models/*/README.md)")
+
+
 def check_footprints(scenario: Scenario) -> None:
     """Raise ScenarioError when the pallet's footprint overlaps the conveyor's or the robot's
     pedestal, or a machining centre's overlaps the pedestal, another machine's, the conveyor's
@@ -249,20 +259,14 @@ def check_footprints(scenario: Scenario) -> None:
                 np.array([[-h, -h], [h, -h], [h, h], [-h, h]]) + np.asarray(rb.base_xyz[:2]))
     others = [(f"conveyor {cv.name}", footprint_corners("conveyor", cv.pick_xyz, cv.yaw_deg))]
     mine = footprint_corners("pallet", pal.xyz, pal.yaw_deg)
-    for what, theirs in (*others, pedestal):
-        if polygons_overlap(mine, theirs):
-            raise ScenarioError(f"{file}: pallet.xyz: pallet {pal.name} at {list(pal.xyz)} (yaw "
-                                f"{pal.yaw_deg:g} deg) overlaps {what} on the floor; expected "
-                                "the footprints apart (models/*/README.md)")
+    _clear_on_the_floor(file, "pallet.xyz", f"pallet {pal.name}", pal.xyz, pal.yaw_deg, mine,
+                        [*others, pedestal])
     others.append((f"pallet {pal.name}", mine))
     for k, mc in enumerate(scenario.all_machines):
         key = f"machines[{k}].xyz" if scenario.machines else "machine.xyz"
         mine = footprint_corners("machining_centre", mc.xyz, mc.yaw_deg)
-        for what, theirs in (*others, pedestal):
-            if polygons_overlap(mine, theirs):
-                raise ScenarioError(f"{file}: {key}: machine {mc.name} at {list(mc.xyz)} (yaw "
-                                    f"{mc.yaw_deg:g} deg) overlaps {what} on the floor; expected "
-                                    "the footprints apart (models/*/README.md)")
+        _clear_on_the_floor(file, key, f"machine {mc.name}", mc.xyz, mc.yaw_deg, mine,
+                            [*others, pedestal])
         if scenario.safety.enabled and _across_fence(scenario, mine):
             raise ScenarioError(f"{file}: {key}: machine {mc.name} at {list(mc.xyz)} stands across "
                                 f"the safety fence (side {scenario.safety.fence_side_m:g} m around "

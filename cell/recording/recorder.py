@@ -38,7 +38,7 @@ from cell.recording.buffers import DEFAULT_BLOCK_ROWS, ColumnBlock
 from cell.recording.discrete import DiscreteLog, SignalValue
 from cell.recording.paths import TIMELINE
 
-DEFAULT_RATE_HZ = 30.0                   # the recording specification: default frame rate of the 3D cell, Hz
+DEFAULT_RATE_HZ = 30.0                   # default frame rate of the 3D cell (recording specification), Hz
 # A frame k is due once t * rate >= k - FRAME_EPS: absorbs the rounding of t accumulated by
 # `d.time += timestep` (~1e-12 s after an hour at 2 ms) without letting a frame come early.
 FRAME_EPS = 1e-6
