@@ -1,0 +1,117 @@
+"""Where the runs of a sweep or a comparison execute: a local process pool, or Ray.
+
+`run_tasks(fn, tasks, workers, backend, address)` calls `fn(task)` for every task and yields the
+results as they finish (in whatever order the workers finish them; the callers sort). `fn` must
+be a module-level function so a worker can import it by name.
+
+- `local`: `workers` processes of `multiprocessing` (fork where the platform has it, so the
+  workers start with the modules the parent imported at no cost), or the calling process alone
+  with one worker.
+- `ray`: one Ray task per call. With `address` it joins a running cluster (`ray start --head`
+  on one machine, `ray start --address=...` on the others; every node needs workcell installed);
+  without, it starts a local Ray with `workers` CPUs and no dashboard, and stops it afterwards. A
+  Ray already started in this process (`ray.init` by the caller) is used as it is. Ray is an
+  optional dependency: `pip install -e '.[ray]'`.
+
+Each call builds its own model from its scenario, so nothing is shared between runs and both
+backends give the same result for the same task.
+"""
+
+from __future__ import annotations
+
+import multiprocessing as mp
+from typing import Any, Callable, Iterator, Sequence
+
+from cell.errors import CellError, ScenarioError
+
+BACKENDS = ("local", "ray")
+RAY_INSTALL = "pip install 'workcell[ray]' (or pip install -e '.[ray]' in a checkout)"
+# Ray's shared-memory object store for a local Ray, bytes: the results are reports of a few
+# hundred kB; Ray's floor is 75 MB and its default (30 % of RAM) would take memory others need.
+RAY_OBJECT_STORE_BYTES = 150 * 1024 * 1024
+
+
+def check_backend(backend: str, address: str | None) -> None:
+    """ScenarioError for an unknown backend, an --address without Ray, or Ray not installed."""
+    if backend not in BACKENDS:
+        raise ScenarioError(f"--backend {backend}: expected one of {', '.join(BACKENDS)}")
+    if address is not None and backend != "ray":
+        raise ScenarioError(f"--address {address}: expected --backend ray with it (a Ray "
+                            "cluster's address)")
+    if backend == "ray":
+        _ray()
+
+
+def _ray() -> Any:
+    try:
+        import ray
+    except ImportError:
+        raise ScenarioError(f"--backend ray: Ray is not installed; install it with "
+                            f"{RAY_INSTALL}") from None
+    return ray
+
+
+def run_tasks(fn: Callable[[Any], Any], tasks: Sequence[Any], workers: int, *,
+              backend: str = "local", address: str | None = None) -> Iterator[Any]:
+    """`fn(task)` of every task, yielded as each finishes."""
+    if workers < 1:
+        raise ScenarioError(f"--workers: expected 1 or more worker processes, got {workers}")
+    check_backend(backend, address)
+    if not tasks:
+        return iter(())
+    if backend == "ray":
+        return _ray_map(fn, tasks, workers, address)
+    return _local_map(fn, tasks, min(workers, len(tasks)))
+
+
+def _local_map(fn: Callable[[Any], Any], tasks: Sequence[Any], workers: int) -> Iterator[Any]:
+    if workers <= 1:
+        for t in tasks:
+            yield fn(t)
+        return
+    ctx = mp.get_context("fork" if "fork" in mp.get_all_start_methods() else "spawn")
+    with ctx.Pool(workers) as pool:
+        yield from pool.imap_unordered(fn, tasks)
+
+
+def _ray_map(fn: Callable[[Any], Any], tasks: Sequence[Any], workers: int,
+             address: str | None) -> Iterator[Any]:
+    ray = _ray()
+    started = False
+    if not ray.is_initialized():
+        _ray_init(ray, workers, address)
+        started = True
+    try:
+        remote = ray.remote(num_cpus=1)(fn)
+        pending = [remote.remote(t) for t in tasks]
+        while pending:
+            done, pending = ray.wait(pending, num_returns=1)
+            yield _ray_result(ray, done[0])
+    finally:
+        if started:
+            ray.shutdown()
+
+
+def _ray_init(ray: Any, workers: int, address: str | None) -> None:
+    """Join the cluster at `address`, or start a local Ray of `workers` CPUs."""
+    common = {"include_dashboard": False, "log_to_driver": False, "configure_logging": False}
+    try:
+        if address:
+            ray.init(address=address, **common)
+        else:
+            ray.init(num_cpus=workers, object_store_memory=RAY_OBJECT_STORE_BYTES, **common)
+    except (ConnectionError, RuntimeError, ValueError) as exc:
+        where = f"--address {address}" if address else "--backend ray"
+        first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        raise CellError(f"{where}: cannot start or join Ray: {first}") from None
+
+
+def _ray_result(ray: Any, ref: Any) -> Any:
+    """The task's value; a CellError the task raised is raised here as itself (one line)."""
+    try:
+        return ray.get(ref)
+    except ray.exceptions.RayTaskError as exc:
+        cause = getattr(exc, "cause", None)
+        if isinstance(cause, CellError):
+            raise type(cause)(str(cause)) from None
+        raise
