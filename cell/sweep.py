@@ -3,11 +3,13 @@
     workcell sweep robot_centred --set machine.machining_time_s=4,6,8 --seeds 1-3 --workers 2
 
 Each `--set KEY=V1,V2,...` is one axis of the grid (values are TOML: numbers, true/false,
-"strings" or bare words, [lists]); `--seeds` is another. Every point is the scenario with those
-keys replaced (checked like the file itself before anything runs: a bad key or value is one line
-naming it) run headless to its report, in a pool of `--workers` processes. Points come back in
-grid order whatever the workers' order, so the same sweep gives the same results; each point's
-report is the one `workcell run` gives for that scenario and seed.
+"strings" or bare words, [lists]); `--seeds` is another. A sweep file (cell.sweep_file) gives
+a grid or a list of points as well. Every point is the scenario with those keys replaced
+(checked like the file itself before anything runs: a bad key or value is one line naming it)
+run headless to its report, by `--workers` local processes or on Ray (cell.backend). Points
+come back in grid order whatever the workers' order, so the same sweep gives the same results
+on either backend; each point's report is the one `workcell run` gives for that scenario and
+seed.
 """
 
 from __future__ import annotations
@@ -16,13 +18,13 @@ import dataclasses
 import itertools
 import json
 import math
-import multiprocessing as mp
 import os
 import time
 import tomllib
 from pathlib import Path
-from typing import Any, Callable, Iterable
+from typing import Any, Callable
 
+from cell import backend as backends
 from cell.errors import CellError, ScenarioError
 from cell.scenario import load
 from cell.scenario.schema import RunSpec
@@ -92,18 +94,33 @@ def parse_seeds(text: str) -> list[int]:
     return seeds
 
 
-def grid(sets: list[tuple[str, list[Any]]], seeds: list[int]) -> list[Point]:
-    """Every combination of the values, each with every seed: the first key varies slowest."""
+def grid(sets: list[tuple[str, list[Any]]], seeds: list[int],
+         base: list[dict[str, Any]] | None = None) -> list[Point]:
+    """Every combination of the values, each with every seed: the first key varies slowest.
+
+    `base` (a sweep file's points) are crossed with the grid, each base point slower than it.
+    """
     keys = [k for k, _ in sets]
     if len(set(keys)) != len(keys):
         twice = sorted({k for k in keys if keys.count(k) > 1})
         raise ScenarioError(f"--set {twice[0]}: expected each key once (give all its values "
                             "in one --set, comma-separated)")
+    for b in base or ():
+        for k in keys:
+            if k in b:
+                raise ScenarioError(f"--set {k}: the sweep file sets this key too; expected "
+                                    "it in one of them")
     points = []
-    for combo in itertools.product(*(v for _, v in sets)):
-        for seed in seeds:
-            points.append(Point(len(points), tuple(zip(keys, combo)), seed))
+    for b in base or [{}]:
+        for combo in itertools.product(*(v for _, v in sets)):
+            for seed in seeds:
+                points.append(Point(len(points), (*b.items(), *zip(keys, combo)), seed))
     return points
+
+
+def point_keys(points: list[Point]) -> list[str]:
+    """The keys the points set, in the order they first appear."""
+    return list(dict.fromkeys(k for p in points for k, _ in p.values))
 
 
 def check_points(scenario: str | None, points: list[Point]) -> None:
@@ -148,35 +165,28 @@ def _task(args: tuple[str | None, Point, int | None, float | None]) -> dict[str,
 
 def sweep(scenario: str | None, sets: list[tuple[str, list[Any]]], seeds: list[int], *,
           parts: int | None = None, duration_s: float | None = None, workers: int = 1,
-          on_point: Callable[[int, int], None] | None = None) -> dict[str, Any]:
-    """Run the grid of `sets` x `seeds` with `workers` processes; rows in grid order."""
+          on_point: Callable[[int, int], None] | None = None,
+          points: list[dict[str, Any]] | None = None, backend: str = "local",
+          address: str | None = None, file: str | None = None) -> dict[str, Any]:
+    """Run the grid of `points` x `sets` x `seeds` on `backend` (`workers` local processes, or
+    Ray: cell.backend); rows in grid order. `file` is the sweep file the grid came from."""
     if workers < 1:
         raise ScenarioError(f"--workers: expected 1 or more worker processes, got {workers}")
-    points = grid(sets, seeds)
-    check_points(scenario, points)
-    tasks = [(scenario, p, parts, duration_s) for p in points]
+    backends.check_backend(backend, address)
+    grid_points = grid(sets, seeds, points)
+    check_points(scenario, grid_points)
+    tasks = [(scenario, p, parts, duration_s) for p in grid_points]
     rows: list[dict[str, Any]] = []
     w0 = time.perf_counter()
-    for row in _map(tasks, min(workers, len(tasks))):
+    for row in backends.run_tasks(_task, tasks, workers, backend=backend, address=address):
         rows.append(row)
         if on_point is not None:
             on_point(len(rows), len(tasks))
     rows.sort(key=lambda r: r["index"])
     name = load(scenario).name
-    return {"scenario": name, "keys": [k for k, _ in sets], "seeds": seeds,
-            "workers": workers, "wall_time_s": time.perf_counter() - w0, "points": rows}
-
-
-def _map(tasks: list[tuple], workers: int) -> Iterable[dict[str, Any]]:
-    if workers <= 1:
-        for t in tasks:
-            yield _task(t)
-        return
-    # fork: the workers start with the modules the parent has imported (MuJoCo, numpy) at no
-    # cost; every point builds its own model, so nothing is shared between runs.
-    ctx = mp.get_context("fork" if "fork" in mp.get_all_start_methods() else "spawn")
-    with ctx.Pool(workers) as pool:
-        yield from pool.imap_unordered(_task, tasks)
+    return {"scenario": name, "keys": point_keys(grid_points), "seeds": seeds,
+            "workers": workers, "wall_time_s": time.perf_counter() - w0, "points": rows,
+            "file": file}
 
 
 def summary_rows(result: dict[str, Any]) -> list[dict[str, Any]]:
@@ -207,7 +217,8 @@ def format_table(result: dict[str, Any]) -> str:
         t.add_column(col, justify="right")
     for r in result["points"]:
         robot = _robot_busy(r)
-        t.add_row(*(_text(r["set"][k]) for k in result["keys"]), str(r["seed"]),
+        t.add_row(*(_text(r["set"][k]) if k in r["set"] else "-" for k in result["keys"]),
+                  str(r["seed"]),
                   str(r["parts_completed"]), str(r["parts_released"]), str(r["parts_scrapped"]),
                   _num(_figure(r, "cycle_time_s"), 2), _num(r["analytic_cycle_time_s"], 2),
                   _num(r["throughput_per_hour"], 0),
@@ -248,6 +259,8 @@ def picture(result: dict[str, Any], path: Path) -> None:
         bx.bar(xs, [_figure(r, "throughput_per_hour") or 0.0 for r in pts])
         for a in (ax, bx):
             a.set_xlabel("seed")
+    elif any(k not in r["set"] for r in rows for k in keys):
+        _point_bars(ax, bx, rows)   # points that set different keys: one bar each
     else:
         first = keys[0]
         lines: dict[str, tuple[list, list[dict[str, Any]]]] = {}
@@ -281,12 +294,40 @@ def picture(result: dict[str, Any], path: Path) -> None:
     plt.close(fig)
 
 
+def _point_bars(ax: Any, bx: Any, rows: list[dict[str, Any]]) -> None:
+    """A bar per point (its mean over the seeds, the range as error bars), labelled by its set."""
+    labels = ["\n".join(f"{k}={_text(v)}" for k, v in r["set"].items()) or "as in the file"
+              for r in rows]
+    for a, key in ((ax, "cycle_time_s"), (bx, "throughput_per_hour")):
+        ys = [r[key] if r[key] is not None else 0.0 for r in rows]
+        err = [[y - (r[f"{key}_range"] or (y, y))[0] for y, r in zip(ys, rows)],
+               [(r[f"{key}_range"] or (y, y))[1] - y for y, r in zip(ys, rows)]]
+        a.bar(range(len(rows)), ys, yerr=err, capsize=3)
+        a.set_xticks(range(len(rows)), labels, fontsize=6)
+        a.set_xlabel("point")
+
+
 def write_json(result: dict[str, Any], path: str) -> None:
     text = json.dumps(result, indent=2, default=_jsonable)
     if path == "-":
         print(text)
-    else:
+        return
+    try:
         Path(path).write_text(text + "\n")
+    except OSError as exc:
+        raise CellError(f"{path}: cannot write the JSON: {exc.strerror}") from None
+
+
+def csv_rows(result: dict[str, Any]) -> list[dict[str, Any]]:
+    """The sweep's points as rows for a CSV table: index, the keys set, seed, the figures,
+    utilization and waits (dotted columns, cell.csv_table)."""
+    rows = []
+    for r in result["points"]:
+        row: dict[str, Any] = {"index": r["index"]}
+        row.update({k: r["set"].get(k) for k in result["keys"]})
+        row.update({k: v for k, v in r.items() if k not in ("index", "set")})
+        rows.append(row)
+    return rows
 
 
 def _jsonable(x: Any) -> Any:
