@@ -1,4 +1,4 @@
-"""The `workcell` command line: run, sweep, check, schema, sequence, replay, robot
+"""The `workcell` command line: run, sweep, compare, check, schema, sequence, replay, robot
 demo|precision|calibrate|workvolume.
 
 Every `CellError` becomes one line on stderr and exit code 2; no traceback reaches the user for
@@ -40,7 +40,10 @@ def _parser() -> argparse.ArgumentParser:
                         "parallel", description="Run a scenario over every combination of the "
                         "--set values and the seeds, in worker processes; print a table, "
                         "optionally write JSON and a picture.")
-    sw.add_argument("scenario", nargs="?", help="scenario file or name (default: robot_centred)")
+    sw.add_argument("scenario", nargs="?", help="scenario file or name (default: the sweep "
+                    "file's, else robot_centred)")
+    sw.add_argument("--file", metavar="TOML", help="a sweep file: a base scenario and a [grid] "
+                    "of values or [[points]] (see examples/sweep_machining.toml)")
     sw.add_argument("--set", action="append", default=[], metavar="KEY=V1,V2",
                     help="a scenario key and its values, e.g. machine.machining_time_s=4,6,8 "
                          "(TOML values; repeat for more keys; machines.1.KEY for [[machines]])")
@@ -52,7 +55,31 @@ def _parser() -> argparse.ArgumentParser:
                     help="worker processes (default: one per CPU)")
     sw.add_argument("--json", metavar="PATH|-", help="write the results as JSON ('-' for stdout)")
     sw.add_argument("--png", metavar="PATH", help="draw cycle time and throughput to a PNG")
+    sw.add_argument("--csv", metavar="PATH|-", help="write the results as CSV, a row per point")
+    _backend_flags(sw)
     sw.add_argument("--quiet", action="store_true", help="no progress bar")
+
+    cmp = sub.add_parser("compare", help="run several scenarios and set their figures side by "
+                         "side", description="Run each scenario (in parallel workers) and print "
+                         "one table side by side: throughput, cycle time, utilization, waits, "
+                         "losses, floor area, parts per robot-hour and per square metre.")
+    cmp.add_argument("scenarios", nargs="+", metavar="SCENARIO", help="scenario files or names")
+    cmp.add_argument("--parts", type=int, help="stop each run after N finished parts")
+    cmp.add_argument("--duration", type=float, metavar="S",
+                     help="stop each run after S simulated seconds")
+    cmp.add_argument("--seed", type=int, help="random seed of every run (default: each "
+                     "scenario's run.seed)")
+    cmp.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                     help="a scenario key and one value, set in every scenario (repeat for more)")
+    cmp.add_argument("--workers", type=int, default=os.cpu_count() or 1,
+                     help="worker processes (default: one per CPU)")
+    cmp.add_argument("--json", metavar="PATH|-", help="write a list, one entry per scenario "
+                     "(its report and its `compare` columns), as JSON ('-' for stdout)")
+    cmp.add_argument("--csv", metavar="PATH|-", help="write the comparison's columns as CSV")
+    cmp.add_argument("--png", metavar="PATH", help="draw throughput and utilization bars and "
+                     "each layout's steady cycle to a PNG")
+    _backend_flags(cmp)
+    cmp.add_argument("--quiet", action="store_true", help="no progress bar")
 
     chk = sub.add_parser("check", help="validate a scenario (keys, types, ranges, reach)")
     chk.add_argument("scenario", nargs="?")
@@ -94,6 +121,14 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
+def _backend_flags(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--backend", default="local", metavar="local|ray",
+                   help="where the runs execute: local worker processes (default) or Ray "
+                        "(pip install -e '.[ray]')")
+    p.add_argument("--address", metavar="ADDR", help="with --backend ray: join the Ray cluster "
+                   "at ADDR (e.g. 10.0.0.5:6379); default: start a local Ray of --workers CPUs")
+
+
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
@@ -114,6 +149,8 @@ def _dispatch(args: argparse.Namespace) -> int:
         return _run(args)
     if args.command == "sweep":
         return _sweep(args)
+    if args.command == "compare":
+        return _compare(args)
     if args.command == "check":
         from cell.check import check_scenario
         print(check_scenario(args.scenario))
@@ -215,35 +252,86 @@ def _run(args: argparse.Namespace) -> int:
     return 0
 
 
+class _Progress:
+    """A rich progress bar of finished runs on a terminal's stderr (nothing otherwise)."""
+
+    def __init__(self, label: str, quiet: bool) -> None:
+        self.bar = None
+        if not quiet and sys.stderr.isatty():
+            from rich.progress import Progress
+            self.bar = Progress(transient=True)
+            self.task = self.bar.add_task(label, total=None)
+
+    def __enter__(self) -> "_Progress":
+        if self.bar is not None:
+            self.bar.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        if self.bar is not None:
+            self.bar.stop()
+
+    def done(self, done: int, total: int) -> None:
+        if self.bar is not None:
+            self.bar.update(self.task, completed=done, total=total)
+
+
 def _sweep(args: argparse.Namespace) -> int:
     from cell import sweep
+    from cell.backend import check_backend
+    from cell.csv_table import write_csv
     from cell.scenario import load
+    from cell.sweep_file import SweepFile, read_sweep_file
     _check_run_values(args.parts, args.duration, None)
-    sets = [sweep.parse_set(a) for a in args.set]
-    seeds = sweep.parse_seeds(args.seeds) if args.seeds else [load(args.scenario).run.seed]
-    bar = None
-    if not args.quiet and sys.stderr.isatty():
-        from rich.progress import Progress
-        bar = Progress(transient=True)
-        bar.start()
-        task = bar.add_task("sweep", total=None)
-
-    def on_point(done: int, total: int) -> None:
-        if bar is not None:
-            bar.update(task, completed=done, total=total)
-
-    try:
-        result = sweep.sweep(args.scenario, sets, seeds, parts=args.parts,
-                             duration_s=args.duration, workers=args.workers, on_point=on_point)
-    finally:
-        if bar is not None:
-            bar.stop()
+    check_backend(args.backend, args.address)
+    sf = read_sweep_file(args.file, args.scenario) if args.file else SweepFile(scenario=args.scenario)
+    parts = args.parts if args.parts is not None else sf.parts
+    duration = args.duration if args.duration is not None else sf.duration_s
+    sets = sf.grid + [sweep.parse_set(a) for a in args.set]
+    seeds = (sweep.parse_seeds(args.seeds) if args.seeds else
+             sf.seeds or [load(sf.scenario).run.seed])
+    with _Progress("sweep", args.quiet) as bar:
+        result = sweep.sweep(sf.scenario, sets, seeds, parts=parts, duration_s=duration,
+                             workers=args.workers, on_point=bar.done, points=sf.points,
+                             backend=args.backend, address=args.address, file=args.file)
     if args.json == "-":
         sweep.write_json(result, "-")
     else:
         print(sweep.format_table(result), end="")
         if args.json:
             sweep.write_json(result, args.json)
+    if args.csv:
+        write_csv(sweep.csv_rows(result), args.csv)
     if args.png:
         sweep.picture(result, Path(args.png))
+    return 0
+
+
+def _compare(args: argparse.Namespace) -> int:
+    import time
+
+    from cell import compare
+    from cell.csv_table import write_csv
+    _check_run_values(args.parts, args.duration, args.seed)
+    overrides = compare.parse_overrides(args.set)
+    w0 = time.perf_counter()
+    with _Progress("compare", args.quiet) as bar:
+        entries = compare.compare(args.scenarios, parts=args.parts, duration_s=args.duration,
+                                  seed=args.seed, overrides=overrides, workers=args.workers,
+                                  backend=args.backend, address=args.address, on_case=bar.done)
+    if args.json == "-":
+        json.dump(entries, sys.stdout, indent=2)
+        print()
+    else:
+        print(compare.format_table(entries, time.perf_counter() - w0), end="")
+        if args.json:
+            try:
+                Path(args.json).write_text(json.dumps(entries, indent=2) + "\n")
+            except OSError as exc:
+                raise CellError(f"{args.json}: cannot write the JSON: {exc.strerror}") from None
+    if args.csv:
+        write_csv([{"scenario": e["scenario"], **e["compare"]} for e in entries], args.csv)
+    if args.png:
+        from cell.compare_picture import draw_comparison
+        draw_comparison(entries, args.png)
     return 0

@@ -192,3 +192,17 @@ def _draw_lanes(ax: Any, intervals: list[dict[str, Any]], lanes: list[str], repo
     ax.set_xlabel("simulation time (s)", fontsize=8)
     ax.tick_params(axis="x", labelsize=8)
     ax.grid(axis="x", linewidth=0.3, alpha=0.5)
+
+
+def draw_steady_cycle(ax: Any, report: dict[str, Any]) -> tuple[float, float]:
+    """Draw the lanes of one steady cycle of the report's timeline on `ax` (the middle interval
+    between two finished parts; the whole run when fewer than three finished), with state
+    names; returns the window drawn (s)."""
+    intervals = report.get("timeline")
+    if not intervals:
+        raise CellError(f"the report of {report.get('scenario')} has no 'timeline' to draw")
+    lanes = list(dict.fromkeys(iv["lane"] for iv in intervals))
+    done = sorted(e["t"] for e in report.get("events", []) if e["kind"] == "part_completed")
+    window = _steady_window(done) or (0.0, float(report["sim_time_s"]))
+    _draw_lanes(ax, intervals, lanes, report, window, labels=True)
+    return window
