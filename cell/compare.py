@@ -14,7 +14,10 @@ comparison's own columns under `compare` (`columns`), all taken from the report 
   geom fixed to the world, robot at home) and its area;
 - parts per robot-hour (steady throughput / robots) and per square metre of that floor
   (steady throughput / floor area, parts per hour and m^2).
-Entries come back in the order the scenarios were given.
+Entries come back in the order the scenarios were given. Nothing here depends on the layout
+but through the report and the compiled model, so a new layout (a robot on a rail, an in-line
+cell) is compared as it is; its own figures join as a key of `columns` and a row of
+`TABLE_ROWS`.
 """
 
 from __future__ import annotations
@@ -28,9 +31,6 @@ from cell.errors import CellError, ScenarioError
 from cell.floor_area import floor_rectangle
 from cell.scenario import load
 from cell.sweep import parse_set
-
-# Roles of the timeline's lanes whose devices the comparison lists with their utilization.
-ROLES = ("robot", "machine")
 
 
 @dataclasses.dataclass(frozen=True)

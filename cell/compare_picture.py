@@ -18,17 +18,17 @@ BAR_WIDTH = 0.8   # the share of a scenario's slot its utilization bars take tog
 
 
 def draw_comparison(entries: list[dict[str, Any]], png_path: str | Path) -> Path:
-    """Draw the comparison of `entries` (cell.compare) to a PNG; returns the path written."""
+    """Draw the comparison of `entries` (cell.compare) to a PNG; returns the path written.
+    The Gantt charts are coloured by utilization category, as the utilization bars' legend."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from matplotlib.patches import Patch
 
     path = Path(png_path)
     lanes = [len({iv["lane"] for iv in e["timeline"]}) for e in entries]
     heights = [BARS_IN] + [GANTT_BASE_IN + GANTT_LANE_IN * n for n in lanes]
     fig = plt.figure(figsize=(13, sum(heights) + 0.6))
-    grid = fig.add_gridspec(len(heights), 2, height_ratios=heights, hspace=0.75, wspace=0.18)
+    grid = fig.add_gridspec(len(heights), 2, height_ratios=heights, hspace=0.8, wspace=0.18)
     names = [e["scenario"] for e in entries]
     _throughput(fig.add_subplot(grid[0, 0]), entries, names)
     _utilization(fig.add_subplot(grid[0, 1]), entries, names)
@@ -38,8 +38,6 @@ def draw_comparison(entries: list[dict[str, Any]], png_path: str | Path) -> Path
         c = e["compare"]
         ax.set_title(f"{e['scenario']}: one steady cycle, {t0:.2f} s to {t1:.2f} s "
                      f"({t1 - t0:.2f} s); mean cycle {_s(c['cycle_time_s'])}", fontsize=9)
-    handles = [Patch(color=col, label=k) for k, col in CATEGORY_COLOURS.items()]
-    fig.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize=8, frameon=False)
     try:
         fig.savefig(path, dpi=100, bbox_inches="tight")
     except OSError as exc:
@@ -62,7 +60,7 @@ def _throughput(ax: Any, entries: list[dict[str, Any]], names: list[str]) -> Non
         ax.annotate(f"{b.get_height():.0f}\n{per_m2:.0f}/m2" if per_m2 is not None else
                     f"{b.get_height():.0f}", (b.get_x() + b.get_width() / 2, b.get_height()),
                     ha="center", va="bottom", fontsize=7)
-    ax.set_xticks(list(xs), names, rotation=20, ha="right", fontsize=8)
+    ax.set_xticks(list(xs), names, rotation=25, ha="right", fontsize=8)
     ax.set_ylabel("parts per hour (steady)", fontsize=8)
     ax.set_ylim(0, 1.25 * max(ys + [1.0]))
     ax.set_title("throughput (and per m2 of floor)", fontsize=9)
@@ -85,7 +83,10 @@ def _utilization(ax: Any, entries: list[dict[str, Any]], names: list[str]) -> No
                        edgecolor="black", linewidth=0.3)
                 bottom += share
             ax.text(x, 101, name, ha="center", va="bottom", fontsize=6, rotation=90)
-    ax.set_xticks(range(len(entries)), names, rotation=20, ha="right", fontsize=8)
+    ax.set_xticks(range(len(entries)), names, rotation=25, ha="right", fontsize=8)
+    from matplotlib.patches import Patch
+    ax.legend(handles=[Patch(color=col, label=k) for k, col in CATEGORY_COLOURS.items()],
+              loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize=7, frameon=False)
     ax.set_ylim(0, 118)
     ax.set_ylabel("share of the run, %", fontsize=8)
     ax.set_title("utilization of robots and machines", fontsize=9)
