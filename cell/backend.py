@@ -20,6 +20,7 @@ backends give the same result for the same task.
 from __future__ import annotations
 
 import multiprocessing as mp
+import socket
 from typing import Any, Callable, Iterator, Sequence
 
 from cell.errors import CellError, ScenarioError
@@ -29,10 +30,14 @@ RAY_INSTALL = "pip install 'workcell[ray]' (or pip install -e '.[ray]' in a chec
 # Ray's shared-memory object store for a local Ray, bytes: the results are reports of a few
 # hundred kB; Ray's floor is 75 MB and its default (30 % of RAM) would take memory others need.
 RAY_OBJECT_STORE_BYTES = 150 * 1024 * 1024
+# How long to try a TCP connection to --address before saying it cannot be reached, s (Ray's own
+# client keeps retrying for minutes).
+CONNECT_TIMEOUT_S = 5.0
 
 
 def check_backend(backend: str, address: str | None) -> None:
-    """ScenarioError for an unknown backend, an --address without Ray, or Ray not installed."""
+    """CellError for an unknown backend, an --address without Ray or that cannot be reached, or
+    Ray not installed."""
     if backend not in BACKENDS:
         raise ScenarioError(f"--backend {backend}: expected one of {', '.join(BACKENDS)}")
     if address is not None and backend != "ray":
@@ -40,6 +45,8 @@ def check_backend(backend: str, address: str | None) -> None:
                             "cluster's address)")
     if backend == "ray":
         _ray()
+        if address is not None:
+            check_address(address)
 
 
 def _ray() -> Any:
@@ -104,6 +111,23 @@ def _ray_init(ray: Any, workers: int, address: str | None) -> None:
         where = f"--address {address}" if address else "--backend ray"
         first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
         raise CellError(f"{where}: cannot start or join Ray: {first}") from None
+
+
+def check_address(address: str) -> None:
+    """CellError unless a TCP connection to `host:port` (or `ray://host:port`) opens; other
+    forms (`auto`, `local`) are Ray's to resolve."""
+    hostport = address.removeprefix("ray://")
+    host, sep, port = hostport.rpartition(":")
+    if not sep or not port.isdigit():
+        if address in ("auto", "local"):
+            return
+        raise CellError(f"--address {address}: expected HOST:PORT of a Ray cluster's head "
+                        "(e.g. 10.0.0.5:6379), ray://HOST:PORT, or auto")
+    try:
+        socket.create_connection((host.strip("[]"), int(port)), timeout=CONNECT_TIMEOUT_S).close()
+    except OSError as exc:
+        raise CellError(f"--address {address}: cannot reach a Ray cluster there "
+                        f"({exc.strerror or exc}); start one with `ray start --head`") from None
 
 
 def _ray_result(ray: Any, ref: Any) -> Any:

@@ -73,6 +73,17 @@ def test_cli_on_ray_and_a_bad_point_is_one_line(local_ray, capsys) -> None:
     assert "out of reach" in line
 
 
+@pytest.mark.parametrize("address, says", [
+    ("127.0.0.1:1", "--address 127.0.0.1:1: cannot reach a Ray cluster there"),
+    ("headnode", "--address headnode: expected HOST:PORT"),
+])
+def test_an_address_that_is_no_cluster_is_one_line(address: str, says: str, capsys) -> None:
+    pytest.importorskip("ray")
+    line = one_line_error(capsys, main(["compare", "robot_centred", "--duration", "1",
+                                        "--backend", "ray", "--address", address, "--quiet"]))
+    assert says in line
+
+
 def test_without_ray_the_flag_says_how_to_install_it(monkeypatch, capsys) -> None:
     monkeypatch.setitem(sys.modules, "ray", None)   # `import ray` raises ImportError
     for command in (["sweep", "--set", "conveyor.speed_mps=0.2"], ["compare", "robot_centred"]):
