@@ -25,7 +25,7 @@ from cli_helpers import one_line_error
 from controllers.sequences import table_for
 
 DEFAULT = SCENARIOS_DIR / "robot_centred.toml"
-COMMANDS = ("run", "check", "schema", "sequence", "replay", "robot")
+COMMANDS = ("run", "sweep", "compare", "check", "schema", "sequence", "replay", "robot")
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"   # PNG specification, 5.2 (file signature)
 IN_POSITION_MM = 1.5   # 0.001 rad per joint (controllers/robot.py) is about 1 mm at the tool
 SETTLE_S = 0.05        # servo lag kv/kp ~14 ms (models/arm6/README.md) plus settling into the band
