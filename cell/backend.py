@@ -106,7 +106,9 @@ def _ray_init(ray: Any, workers: int, address: str | None) -> None:
         if address:
             ray.init(address=address, **common)
         else:
-            ray.init(num_cpus=workers, object_store_memory=RAY_OBJECT_STORE_BYTES, **common)
+            # "local": a new Ray of its own, even where `ray start` left a cluster running here
+            ray.init(address="local", num_cpus=workers,
+                     object_store_memory=RAY_OBJECT_STORE_BYTES, **common)
     except (ConnectionError, RuntimeError, ValueError) as exc:
         where = f"--address {address}" if address else "--backend ray"
         first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__

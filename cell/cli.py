@@ -284,7 +284,8 @@ def _sweep(args: argparse.Namespace) -> int:
     from cell.sweep_file import SweepFile, read_sweep_file
     _check_run_values(args.parts, args.duration, None)
     check_backend(args.backend, args.address)
-    sf = read_sweep_file(args.file, args.scenario) if args.file else SweepFile(scenario=args.scenario)
+    sf = (read_sweep_file(args.file, args.scenario) if args.file
+          else SweepFile(scenario=args.scenario))
     parts = args.parts if args.parts is not None else sf.parts
     duration = args.duration if args.duration is not None else sf.duration_s
     sets = sf.grid + [sweep.parse_set(a) for a in args.set]

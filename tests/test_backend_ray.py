@@ -29,7 +29,7 @@ def local_ray():
     """One local Ray for the session, started as cell.backend starts one."""
     ray = pytest.importorskip("ray")
     if not ray.is_initialized():
-        ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False,
+        ray.init(address="local", num_cpus=2, include_dashboard=False, log_to_driver=False,
                  configure_logging=False, object_store_memory=backend.RAY_OBJECT_STORE_BYTES)
     yield ray
     ray.shutdown()

@@ -100,7 +100,8 @@ def test_a_missing_file_is_one_line(tmp_path: Path, capsys) -> None:
 def test_a_file_grid_is_the_set_grid_and_the_csv_is_the_json(tmp_path: Path) -> None:
     """The same grid from a file and from --set: the same points and figures; the CSV's rows
     hold the JSON's points."""
-    f = _file(tmp_path, 'seeds = [1, 2]\nduration_s = 0.5\n[grid]\nconveyor.speed_mps = [0.2, 0.3]\n')
+    f = _file(tmp_path, 'seeds = [1, 2]\nduration_s = 0.5\n'
+                        '[grid]\nconveyor.speed_mps = [0.2, 0.3]\n')
     by_file, by_set, table = (tmp_path / n for n in ("file.json", "set.json", "file.csv"))
     assert main(["sweep", "--file", str(f), "--workers", "2", "--json", str(by_file),
                  "--csv", str(table), "--quiet"]) == 0
