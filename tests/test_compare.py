@@ -158,6 +158,8 @@ def test_a_fenced_cell_takes_the_fence_square() -> None:
     (["robot_centred", "--set", "machine.machining_time_s=4,6"], "expected one value"),
     (["robot_centred_2mc", "robot_centred", "--set", "machines.1.machining_time_s=5"],
      "robot_centred.toml with --set: machines: expected a list"),
+    (["robot_centred", "--set", "conveyor.pick_xyz=[1.9, 0, 0]"],   # fails at the build
+     "compare robot_centred: "),
     (["robot_centred", "--parts", "-1"], "--parts: expected a value in"),
     (["robot_centred", "--workers", "0"], "--workers: expected 1 or more"),
     (["robot_centred", "--backend", "cloud"], "--backend cloud: expected one of local, ray"),
