@@ -31,6 +31,6 @@ def test_blocks_are_still_by_default_and_a_cup_building_vacuum_is_not() -> None:
     cell = build_cell(load("robot_centred_vacuum"))
     plant = cell.plant
     assert all(b.still() for b in plant.blocks)
-    cup = plant.grippers["gA"]
+    cup = plant.grippers["r1.gA"]
     cup.sealed_at = 0.0   # the cup has sealed on a part and its vacuum is building up
     assert not cup.still()

@@ -8,7 +8,6 @@ schedule's closed form t_k = start + k * period.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from types import SimpleNamespace
 
 import pytest
 
@@ -28,7 +27,7 @@ PERIOD_S = 8.0
 @dataclass
 class StandIn:
     n: Names = field(default_factory=lambda: Names("r1", "cv1", "pal1", ("mc1",)))
-    cmap: SimpleNamespace = field(default_factory=lambda: SimpleNamespace(tools={"gA": None}))
+    grippers: dict = field(default_factory=lambda: {"r1.gA": None})
     arrivals: ArrivalSchedule = field(default_factory=lambda: ArrivalSchedule(
         ArrivalSpec(kind="periodic", period_s=PERIOD_S, start_s=0.0), seed=1))
     logged: list[tuple[float, str, str, str]] = field(default_factory=list)
@@ -112,7 +111,7 @@ def test_machine_fault_air_loss_and_jam_follow_their_windows() -> None:
     fault = [t for t, v in seen if v["mc1.fault"]]
     assert fault[0] == pytest.approx(1.0) and fault[-1] == pytest.approx(2.5 - SCAN_S)
     assert len(fault) == round(1.5 / SCAN_S)  # two overlapping windows: one fault, 1.0-2.5 s
-    assert plant.air == [("gA", True), ("gA", False), ("gA", True)]
+    assert plant.air == [("r1.gA", True), ("r1.gA", False), ("r1.gA", True)]
     assert plant.jam == [False, True]  # duration 0: until the end
     kinds = [(round(t, 2), kind) for t, _, kind, _ in plant.logged if kind.startswith("fault.")]
     assert (2.0, "fault.air_loss") in kinds and (2.5, "fault.air_loss") in kinds

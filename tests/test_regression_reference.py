@@ -7,7 +7,8 @@ changes at the same times, the same events, the same counts and cycle times.
 
 Two changes are by design. A cell with one machining centre names its machine jobs as a cell with
 several does (`load` became `load.mc1`), so the reference's job names are renamed before the
-comparison (`_renamed`). The vacuum cup's grasp now waits for its vacuum switch
+comparison (`_renamed`); an air-loss event names its gripper as the signals do (`r1.gA`, where it
+said `gA`: a cell may have several robots). The vacuum cup's grasp now waits for its vacuum switch
 (cell.sim.blocks.gripper): there every grasp comes later by the build-up time, -tau ln(1 - f)
 rounded up to the PLC scan (tau and f read from the model file), the cycle by two of those, and
 nothing else changes in kind or count. Nothing else changes.
@@ -39,10 +40,13 @@ MACHINE_JOBS = ("wait_machine", "load", "load_retract", "unload", "unload_retrac
 
 
 def _renamed(ref: dict) -> dict:
-    """The reference run with one-machine job names as they are now (`load` -> `load.mc1`)."""
+    """The reference run with one-machine job names as they are now (`load` -> `load.mc1`) and
+    grippers named with their robot in the events (`air_loss gA` -> `air_loss r1.gA`)."""
     changes = [[t, n, f"{v}.mc1" if n == "r1.job" and v in MACHINE_JOBS else v]
                for t, n, v in ref["changes"]]
-    return {**ref, "changes": changes}
+    events = [[t, kind, re.sub(r"^air_loss (g[AB]) ", r"air_loss r1.\1 ", detail)
+               if kind == "fault.air_loss" else detail] for t, kind, detail in ref["events"]]
+    return {**ref, "changes": changes, "events": events}
 
 
 def _same_number(a, b) -> bool:

@@ -166,7 +166,7 @@ def test_the_double_gripper_coasts_while_it_holds_a_part_at_the_machine() -> Non
     spins = []
 
     def watch(t: float) -> None:
-        part = plant.grippers["gA"].held
+        part = plant.grippers["r1.gA"].held
         if q.skipped_s > last[0] and part is not None:
             held_coasted[0] += q.skipped_s - last[0]
             dof = int(cell.cmap.part_dof[part.body])

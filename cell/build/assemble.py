@@ -25,7 +25,7 @@ from cell.devices.fence import POST_SIDE_M as FENCE_POST_M
 from cell.errors import ModelError, ScenarioError
 from cell.kinematics.robot_kinds import CONFIGURATIONS
 from cell.paths import MODELS_DIR
-from cell.scenario import Scenario
+from cell.scenario import PalletSpec, RobotSpec, Scenario
 
 
 PEDESTAL_HALF_XY_M = 0.16        # robot pedestal footprint, chosen: wider than the arm6 base
@@ -70,7 +70,8 @@ def device_spec(kind: str) -> mujoco.MjSpec:
 
 def part_pool_size(scenario: Scenario) -> int:
     """Parts that can be in the cell at once: belt queue, pallet, robot, fixture, spares."""
-    return scenario.arrivals.max_queue + scenario.pallet.rows * scenario.pallet.cols + 6
+    slots = sum(p.rows * p.cols for p in scenario.all_pallets)
+    return scenario.arrivals.max_queue + slots + 6 * len(scenario.all_robots)
 
 
 def park_position(i: int, half_height: float) -> np.ndarray:
@@ -104,12 +105,14 @@ def build_spec(scenario: Scenario) -> mujoco.MjSpec:
                    rgba=[0.55, 0.57, 0.6, 1])
     world.add_light(name="sun", pos=[0, 0, 4], dir=[0, 0, -1], type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL)
 
-    _add_robot(spec, scenario)
+    for robot in scenario.all_robots:
+        _add_robot(spec, robot, scenario.gripper.kind)
     _add_device(spec, "conveyor", scenario.conveyor.name, scenario.conveyor.pick_xyz,
                 scenario.conveyor.yaw_deg)
     for mc in scenario.all_machines:
         _add_device(spec, "machining_centre", mc.name, mc.xyz, mc.yaw_deg)
-    _add_pallet(spec, scenario)
+    for pallet in scenario.all_pallets:
+        _add_pallet(spec, pallet, scenario)
     for mc in scenario.all_machines:
         _exclude_machine_internal(spec, mc.name)
     if scenario.safety.enabled:
@@ -124,8 +127,8 @@ def _add_device(spec: mujoco.MjSpec, kind: str, name: str, xyz, yaw_deg: float) 
                   quat=tuple(yaw_quat(np.radians(yaw_deg))))
 
 
-def _add_robot(spec: mujoco.MjSpec, scenario: Scenario) -> None:
-    robot = scenario.robot
+def _add_robot(spec: mujoco.MjSpec, robot: RobotSpec, gripper_kind: str) -> None:
+    """Robot `robot` on its pedestal, with the gripper at its flange (`<robot>/g/`)."""
     base = np.array(robot.base_xyz, dtype=float)
     if robot.pedestal and base[2] > 0.0:
         h = base[2] / 2
@@ -138,7 +141,7 @@ def _add_robot(spec: mujoco.MjSpec, scenario: Scenario) -> None:
                       quat=tuple(yaw_quat(np.radians(robot.base_yaw_deg))))
     else:
         _add_device(spec, robot.model, robot.name, base, robot.base_yaw_deg)
-    kind, _ = GRIPPERS[scenario.gripper.kind]
+    kind, _ = GRIPPERS[gripper_kind]
     flange = spec.site(f"{robot.name}/flange")
     if flange is None:
         raise ModelError(f"models/{robot.model}: the robot has no 'flange' site")
@@ -148,14 +151,13 @@ def _add_robot(spec: mujoco.MjSpec, scenario: Scenario) -> None:
     spec.attach(gripper, prefix=f"{robot.name}/g/", site=flange)
 
 
-def _add_pallet(spec: mujoco.MjSpec, scenario: Scenario) -> None:
-    pal = scenario.pallet
+def _add_pallet(spec: mujoco.MjSpec, pal: PalletSpec, scenario: Scenario) -> None:
     _add_device(spec, "pallet", pal.name, pal.xyz, pal.yaw_deg)
     body = spec.body(f"{pal.name}/board")   # origin at the board's top centre (models/pallet)
     if body is None:
         raise ModelError("models/pallet/pallet.xml: no body 'board' to carry the slot sensors")
     half = part_half_extents(scenario)
-    for k, (x, y) in enumerate(slot_offsets(scenario)):
+    for k, (x, y) in enumerate(slot_offsets(pal)):
         # The site marks the deposit location; the plant casts its presence beam up through it
         # (cell/sim/slot_eyes.py).
         body.add_site(name=f"{pal.name}/slot{k}", type=mujoco.mjtGeom.mjGEOM_BOX, pos=[x, y, 0.0],
@@ -163,9 +165,8 @@ def _add_pallet(spec: mujoco.MjSpec, scenario: Scenario) -> None:
                       rgba=[0.2, 0.8, 0.2, 0.3], group=4)
 
 
-def slot_offsets(scenario: Scenario) -> list[tuple[float, float]]:
+def slot_offsets(pal: PalletSpec) -> list[tuple[float, float]]:
     """Slot centres in the pallet frame, row-major from the robot's side."""
-    pal = scenario.pallet
     px, py = pal.pitch_m
     out = []
     for r in range(pal.rows):
@@ -249,24 +250,33 @@ def _clear_on_the_floor(file: str, key: str, device: str, xyz, yaw_deg: float, m
 
 
 def check_footprints(scenario: Scenario) -> None:
-    """Raise ScenarioError when the pallet's footprint overlaps the conveyor's or the robot's
-    pedestal, or a machining centre's overlaps the pedestal, another machine's, the conveyor's
-    or the pallet's, or stands across the safety fence."""
+    """Raise ScenarioError when a pallet's footprint overlaps the conveyor's, a robot's pedestal
+    or another pallet's, or a machining centre's overlaps a pedestal, another machine's, the
+    conveyor's or a pallet's, or stands across the safety fence; robots' pedestals apart too."""
     file = scenario.source or scenario.name
-    cv, pal, rb = scenario.conveyor, scenario.pallet, scenario.robot
+    cv = scenario.conveyor
     h = PEDESTAL_HALF_XY_M
-    pedestal = (f"robot {rb.name}'s pedestal",
-                np.array([[-h, -h], [h, -h], [h, h], [-h, h]]) + np.asarray(rb.base_xyz[:2]))
+    square = np.array([[-h, -h], [h, -h], [h, h], [-h, h]])
+    several = bool(scenario.robots)
+    pedestals: list[tuple[str, np.ndarray]] = []
+    for k, rb in enumerate(scenario.all_robots):
+        mine = square + np.asarray(rb.base_xyz[:2])
+        key = f"robots[{k}].base_xyz" if several else "robot.base_xyz"
+        _clear_on_the_floor(file, key, f"robot {rb.name}'s pedestal", rb.base_xyz, 0.0, mine,
+                            pedestals)
+        pedestals.append((f"robot {rb.name}'s pedestal", mine))
     others = [(f"conveyor {cv.name}", footprint_corners("conveyor", cv.pick_xyz, cv.yaw_deg))]
-    mine = footprint_corners("pallet", pal.xyz, pal.yaw_deg)
-    _clear_on_the_floor(file, "pallet.xyz", f"pallet {pal.name}", pal.xyz, pal.yaw_deg, mine,
-                        [*others, pedestal])
-    others.append((f"pallet {pal.name}", mine))
+    for k, pal in enumerate(scenario.all_pallets):
+        key = f"pallets[{k}].xyz" if scenario.pallets else "pallet.xyz"
+        mine = footprint_corners("pallet", pal.xyz, pal.yaw_deg)
+        _clear_on_the_floor(file, key, f"pallet {pal.name}", pal.xyz, pal.yaw_deg, mine,
+                            [*others, *pedestals])
+        others.append((f"pallet {pal.name}", mine))
     for k, mc in enumerate(scenario.all_machines):
         key = f"machines[{k}].xyz" if scenario.machines else "machine.xyz"
         mine = footprint_corners("machining_centre", mc.xyz, mc.yaw_deg)
         _clear_on_the_floor(file, key, f"machine {mc.name}", mc.xyz, mc.yaw_deg, mine,
-                            [*others, pedestal])
+                            [*others, *pedestals])
         if scenario.safety.enabled and _across_fence(scenario, mine):
             raise ScenarioError(f"{file}: {key}: machine {mc.name} at {list(mc.xyz)} stands across "
                                 f"the safety fence (side {scenario.safety.fence_side_m:g} m around "
@@ -291,7 +301,7 @@ def _add_parts(spec: mujoco.MjSpec, scenario: Scenario) -> None:
     part = scenario.part
     half = part_half_extents(scenario)
     _, tools = GRIPPERS[scenario.gripper.kind]
-    robot = scenario.robot.name
+    robots = [r.name for r in scenario.all_robots]
     for i in range(part_pool_size(scenario)):
         body = spec.worldbody.add_body(name=f"part{i}", pos=park_position(i, half[2]).tolist())
         body.add_freejoint(name=f"part{i}")
@@ -305,11 +315,12 @@ def _add_parts(spec: mujoco.MjSpec, scenario: Scenario) -> None:
         geom.friction = [part.friction, 0.005, 0.0001]
         geom.rgba = RAW_RGBA
         geom.condim = 4
-        for tool in tools:
-            spec.add_equality(type=mujoco.mjtEq.mjEQ_WELD, name=f"{robot}/{tool}/hold{i}",
-                              name1=f"{robot}/g/gripper", name2=f"part{i}",
-                              objtype=mujoco.mjtObj.mjOBJ_BODY, active=False,
-                              solref=list(WELD_SOLREF))
+        for robot in robots:
+            for tool in tools:
+                spec.add_equality(type=mujoco.mjtEq.mjEQ_WELD, name=f"{robot}/{tool}/hold{i}",
+                                  name1=f"{robot}/g/gripper", name2=f"part{i}",
+                                  objtype=mujoco.mjtObj.mjOBJ_BODY, active=False,
+                                  solref=list(WELD_SOLREF))
 
 
 RAW_RGBA = [0.80, 0.55, 0.25, 1.0]       # raw part: bronze-coloured casting

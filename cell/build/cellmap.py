@@ -6,6 +6,7 @@ ids and addresses it holds (cached views keep the per-scan cost low).
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 
 import mujoco
@@ -52,12 +53,38 @@ class MachineMap:
     bodies: frozenset[int]
 
 
+@dataclass(frozen=True)
+class RobotMap:
+    """Ids of one robot and its gripper in the compiled model."""
+    name: str
+    qpos: np.ndarray
+    dof: np.ndarray
+    act: np.ndarray
+    bodies: frozenset[int]
+    tcp_site: int
+    flange_site: int
+    tools: dict[str, ToolMap]
+    home_q: np.ndarray
+
+
+@dataclass(frozen=True)
+class PalletMap:
+    """Ids of one output pallet: its slot sites, row-major."""
+    name: str
+    slot_sites: np.ndarray
+
+
 @dataclass
 class CellMap:
     """Ids by name for the compiled cell.
 
-    `machines` holds every machining centre in scenario order (`MachineMap`), `machine_bodies`
-    the bodies of them all.
+    `robots` holds every robot in scenario order (`RobotMap`); `robot_qpos`, `robot_dof`,
+    `robot_act` and `home_q` are all robots' joints one after the other (what the plant reads,
+    commands and resets), `robot_bodies` the bodies of them all. `tcp_site`, `flange_site` and
+    `tools` are the first robot's: code for one robot takes `view(robot)`, the cell as that
+    robot sees it. `machines` holds every machining centre in scenario order (`MachineMap`),
+    `machine_bodies` the bodies of them all; `pallets` every pallet, `slot_sites` all their slots
+    one pallet after the other.
     """
     model: mujoco.MjModel
     robot_qpos: np.ndarray
@@ -80,6 +107,31 @@ class CellMap:
     conveyor_bodies: frozenset[int]
     machines: tuple[MachineMap, ...] = ()
     home_q: np.ndarray = field(default_factory=lambda: np.zeros(6))
+    robots: tuple[RobotMap, ...] = ()
+    pallets: tuple[PalletMap, ...] = ()
+
+    def robot(self, name: str) -> RobotMap:
+        """The robot called `name`."""
+        for rm in self.robots:
+            if rm.name == name:
+                return rm
+        raise ModelError(f"the cell model has no robot named '{name}'")
+
+    def view(self, robot: str, machines: tuple[str, ...] | None = None,
+             pallet: str | None = None) -> "CellMap":
+        """The cell as robot `robot` sees it: its joints, bodies, sites and tools in the robot
+        fields, the machines it serves and its pallet's slots (all of them when not given)."""
+        rm = self.robot(robot)
+        mcs = self.machines if machines is None else tuple(
+            mm for mm in self.machines if mm.name in machines)
+        pals = self.pallets if pallet is None else tuple(
+            pm for pm in self.pallets if pm.name == pallet)
+        return dataclasses.replace(
+            self, robot_qpos=rm.qpos, robot_dof=rm.dof, robot_act=rm.act,
+            robot_bodies=rm.bodies, tcp_site=rm.tcp_site, flange_site=rm.flange_site,
+            tools=rm.tools, home_q=rm.home_q, robots=(rm,), machines=mcs,
+            machine_bodies=frozenset().union(*(mm.bodies for mm in mcs)), pallets=pals,
+            slot_sites=np.concatenate([pm.slot_sites for pm in pals]).astype(int))
 
 
 def _id(model: mujoco.MjModel, objtype: mujoco.mjtObj, name: str) -> int:
@@ -113,18 +165,19 @@ def compile_cell(scenario: Scenario) -> CellMap:
     # The arm's `tcp` site moves to gripper A's tool centre point (flange_T_tcp of the gripper).
     data = mujoco.MjData(model)
     mujoco.mj_kinematics(model, data)
-    r = scenario.robot.name
-    flange = _id(model, mujoco.mjtObj.mjOBJ_SITE, f"{r}/flange")
     _, tool_names = GRIPPERS[scenario.gripper.kind]
-    tool = _id(model, mujoco.mjtObj.mjOBJ_SITE, f"{r}/g/{tool_names['gA'].tcp}")
-    flange_T_tcp = relative_pose(data, flange, tool)
-    site = spec.site(f"{r}/tcp")
-    body_T_flange = np.eye(4)
-    body_T_flange[:3, :3] = quat_to_mat(model.site_quat[flange])
-    body_T_flange[:3, 3] = model.site_pos[flange]
-    body_T_tcp = body_T_flange @ flange_T_tcp
-    site.pos = body_T_tcp[:3, 3].tolist()
-    site.quat = mat_to_quat(body_T_tcp[:3, :3]).tolist()
+    for robot in scenario.all_robots:
+        r = robot.name
+        flange = _id(model, mujoco.mjtObj.mjOBJ_SITE, f"{r}/flange")
+        tool = _id(model, mujoco.mjtObj.mjOBJ_SITE, f"{r}/g/{tool_names['gA'].tcp}")
+        flange_T_tcp = relative_pose(data, flange, tool)
+        site = spec.site(f"{r}/tcp")
+        body_T_flange = np.eye(4)
+        body_T_flange[:3, :3] = quat_to_mat(model.site_quat[flange])
+        body_T_flange[:3, 3] = model.site_pos[flange]
+        body_T_tcp = body_T_flange @ flange_T_tcp
+        site.pos = body_T_tcp[:3, 3].tolist()
+        site.quat = mat_to_quat(body_T_tcp[:3, :3]).tolist()
     return map_cell(_compile(spec, scenario), scenario)
 
 
@@ -150,39 +203,33 @@ def relative_pose(data: mujoco.MjData, a: int, b: int) -> np.ndarray:
 
 def map_cell(model: mujoco.MjModel, scenario: Scenario) -> CellMap:
     """Look up every id of `model` that the plant uses."""
-    J, B, S, A, G = (mujoco.mjtObj.mjOBJ_JOINT, mujoco.mjtObj.mjOBJ_BODY, mujoco.mjtObj.mjOBJ_SITE,
-                     mujoco.mjtObj.mjOBJ_ACTUATOR, mujoco.mjtObj.mjOBJ_GEOM)
-    r = scenario.robot.name
-    cv, pal = scenario.conveyor.name, scenario.pallet.name
-    joints = [_id(model, J, f"{r}/joint{i}") for i in range(1, 7)]
-    acts = [_id(model, A, f"{r}/act{i}") for i in range(1, 7)]
+    J, B, S, G = (mujoco.mjtObj.mjOBJ_JOINT, mujoco.mjtObj.mjOBJ_BODY, mujoco.mjtObj.mjOBJ_SITE,
+                  mujoco.mjtObj.mjOBJ_GEOM)
+    cv = scenario.conveyor.name
     n_parts = part_pool_size(scenario)
     part_bodies = np.array([_id(model, B, f"part{i}") for i in range(n_parts)])
     part_joints = [_id(model, J, f"part{i}") for i in range(n_parts)]
-    tools = {}
-    _, tool_names = GRIPPERS[scenario.gripper.kind]
-    palm = _id(model, B, f"{r}/g/gripper")
-    gripper_bodies = _subtree(model, palm)
-    for tool, names in tool_names.items():
-        tools[tool] = _tool_map(model, r, tool, names, palm, n_parts, gripper_bodies)
+    robots = tuple(_robot_map(model, rb.name, rb.kind, scenario.gripper.kind, n_parts)
+                   for rb in scenario.all_robots)
     machines = tuple(_machine_map(model, mc.name) for mc in scenario.all_machines)
-    slots = scenario.pallet.rows * scenario.pallet.cols
-    key = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_KEY, f"{r}/home")
-    home = (model.key_qpos[key][model.jnt_qposadr[joints]].copy() if key >= 0 else np.zeros(6))
+    pallets = tuple(PalletMap(p.name, np.array([_id(model, S, f"{p.name}/slot{k}")
+                                                for k in range(p.rows * p.cols)]))
+                    for p in scenario.all_pallets)
+    first = robots[0]
     return CellMap(
         model=model,
-        robot_qpos=model.jnt_qposadr[joints].copy(),
-        robot_dof=model.jnt_dofadr[joints].copy(),
-        robot_act=np.array(acts),
-        robot_bodies=_subtree(model, _id(model, B, f"{r}/{scenario.robot.kind}")),
-        tcp_site=_id(model, S, f"{r}/tcp"),
-        flange_site=_id(model, S, f"{r}/flange"),
-        tools=tools,
+        robot_qpos=np.concatenate([rm.qpos for rm in robots]),
+        robot_dof=np.concatenate([rm.dof for rm in robots]),
+        robot_act=np.concatenate([rm.act for rm in robots]),
+        robot_bodies=frozenset().union(*(rm.bodies for rm in robots)),
+        tcp_site=first.tcp_site,
+        flange_site=first.flange_site,
+        tools=first.tools,
         belt_geom=_id(model, G, f"{cv}/belt"),
         eye_adr=_sensor_adr(model, f"{cv}/part_present"),
         pick_site=_id(model, S, f"{cv}/pick"),
         infeed_site=_id(model, S, f"{cv}/infeed"),
-        slot_sites=np.array([_id(model, S, f"{pal}/slot{k}") for k in range(slots)]),
+        slot_sites=np.concatenate([pm.slot_sites for pm in pallets]),
         part_bodies=part_bodies,
         part_geoms=np.array([_id(model, G, f"part{i}") for i in range(n_parts)]),
         part_qpos=model.jnt_qposadr[part_joints].copy(),
@@ -190,8 +237,30 @@ def map_cell(model: mujoco.MjModel, scenario: Scenario) -> CellMap:
         machine_bodies=frozenset().union(*(mc.bodies for mc in machines)),
         conveyor_bodies=_subtree(model, _id(model, B, f"{cv}/conveyor")),
         machines=machines,
-        home_q=home,
+        home_q=np.concatenate([rm.home_q for rm in robots]),
+        robots=robots,
+        pallets=pallets,
     )
+
+
+def _robot_map(model: mujoco.MjModel, r: str, kind: str, gripper: str, n_parts: int) -> RobotMap:
+    """The ids of robot `r` (its model's names under `<r>/`) and of its gripper (`<r>/g/`)."""
+    J, B, S, A = (mujoco.mjtObj.mjOBJ_JOINT, mujoco.mjtObj.mjOBJ_BODY, mujoco.mjtObj.mjOBJ_SITE,
+                  mujoco.mjtObj.mjOBJ_ACTUATOR)
+    joints = [_id(model, J, f"{r}/joint{i}") for i in range(1, 7)]
+    _, tool_names = GRIPPERS[gripper]
+    palm = _id(model, B, f"{r}/g/gripper")
+    gripper_bodies = _subtree(model, palm)
+    tools = {tool: _tool_map(model, r, tool, names, palm, n_parts, gripper_bodies)
+             for tool, names in tool_names.items()}
+    key = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_KEY, f"{r}/home")
+    qadr = model.jnt_qposadr[joints].copy()
+    return RobotMap(
+        name=r, qpos=qadr, dof=model.jnt_dofadr[joints].copy(),
+        act=np.array([_id(model, A, f"{r}/act{i}") for i in range(1, 7)]),
+        bodies=_subtree(model, _id(model, B, f"{r}/{kind}")),
+        tcp_site=_id(model, S, f"{r}/tcp"), flange_site=_id(model, S, f"{r}/flange"),
+        tools=tools, home_q=(model.key_qpos[key][qadr].copy() if key >= 0 else np.zeros(6)))
 
 
 def _machine_map(model: mujoco.MjModel, mc: str) -> MachineMap:

@@ -42,6 +42,11 @@ JAW_CLEARANCE_M = 0.001       # set down 1 mm off the fixed jaw; the clamp pushe
 # models/machining_centre) back through the enclosure. The approach point lies outside it.
 ZONE_LOCAL_LO = np.array([-0.60, -0.45, 0.0])
 ZONE_LOCAL_HI = np.array([0.30, 0.45, 2.0])
+# Shared zone at the conveyor's pick position (a cell with several robots): a world box this far
+# either side of the part stop and up to 2 m, chosen to hold the pick and the point above it
+# with the gripper's size around them, and nothing a robot passes on its way elsewhere.
+CONVEYOR_ZONE_HALF_XY_M = 0.20
+CONVEYOR_ZONE_TOP_M = 2.0
 
 
 @dataclass(frozen=True)
@@ -113,7 +118,8 @@ def build_program(scenario: Scenario, cmap: CellMap) -> Program:
         return float(np.arctan2(p[1] - base_xy[1], p[0] - base_xy[0]))
 
     points: dict[str, np.ndarray] = {"home": cell_home(scenario, cmap)}
-    keys: dict[str, str] = {"home": "robot.home_deg"}
+    robot_key = scenario.robot_key(scenario.robot.name)
+    keys: dict[str, str] = {"home": f"{robot_key}.home_deg"}
     lift = scenario.robot.approach_height_m
 
     pick_T = site_pose(data, cmap.pick_site)
@@ -126,9 +132,10 @@ def build_program(scenario: Scenario, cmap: CellMap) -> Program:
     keys.update(pick="conveyor.pick_xyz", pick_above="conveyor.pick_xyz")
 
     n_mc = len(cmap.machines)
-    for k, mmap in enumerate(cmap.machines):
-        clearance = scenario.all_machines[k].approach_clearance_m
-        key = f"machines[{k}]" if scenario.machines else "machine"
+    specs = {mc.name: mc for mc in scenario.all_machines}
+    for mmap in cmap.machines:
+        clearance = specs[mmap.name].approach_clearance_m
+        key = scenario.machine_key(mmap.name)
         names = {p: machine_job(p, mmap.name, n_mc)
                  for p in ("mc_fixture", "mc_above", "mc_approach")}
         seat, above, approach, yaw = _machine_points(m, data, mmap, clearance, half, grip,
@@ -140,19 +147,22 @@ def build_program(scenario: Scenario, cmap: CellMap) -> Program:
         keys.update({names["mc_fixture"]: f"{key}.xyz", names["mc_above"]: f"{key}.xyz",
                      names["mc_approach"]: f"{key}.approach_clearance_m"})
 
+    pallet_key = f"{scenario.pallet_key(cmap.pallets[0].name)}.xyz" if cmap.pallets else "pallet.xyz"
     for k, site in enumerate(cmap.slot_sites):
         top = data.site_xpos[site].copy()
         centre = top + [0, 0, half[2] + PLACE_GAP_M] + grip
         yaw = yaw_to(centre)
         points[f"slot{k}"] = pose(_down(yaw), centre)
         points[f"slot{k}_above"] = pose(_down(yaw), centre + [0, 0, lift])
-        keys[f"slot{k}"] = keys[f"slot{k}_above"] = "pallet.xyz"
+        keys[f"slot{k}"] = keys[f"slot{k}_above"] = pallet_key
 
     machines = [mmap.name for mmap in cmap.machines]
     ref = REF_POSTURE if kind == "arm6" else cmap.home_q   # the kind's taught posture
     jobs = _teach(_jobs(scenario, len(cmap.slot_sites), machines), robot, tools, points, keys,
                   scenario, ref)
     zones = {mmap.name: _machine_zone(cmap, data, mmap.name) for mmap in cmap.machines}
+    if len(scenario.all_robots) > 1:   # robots share the conveyor's pick: a zone of its own
+        zones[scenario.conveyor.name] = conveyor_zone(data, cmap)
     _check_approaches_clear(scenario, cmap, points, zones)
     return Program(robot=robot, tools=tools, points=points, jobs=jobs, zones=zones)
 
@@ -167,8 +177,8 @@ def _check_approaches_clear(scenario: Scenario, cmap: CellMap, points: dict[str,
     `robot_clear`. Said at build, naming the key, instead.
     """
     n = len(cmap.machines)
-    for k, mmap in enumerate(cmap.machines):
-        key = f"machines[{k}]" if scenario.machines else "machine"
+    for mmap in cmap.machines:
+        key = scenario.machine_key(mmap.name)
         p = points[machine_job("mc_approach", mmap.name, n)][:3, 3]
         for other, (lo, hi) in zones.items():
             if np.all(p >= lo) and np.all(p <= hi):
@@ -310,3 +320,12 @@ def _machine_zone(cmap: CellMap, data: mujoco.MjData, machine: str) -> tuple[np.
                         for z in (ZONE_LOCAL_LO[2], ZONE_LOCAL_HI[2])])
     world = corners @ R.T + p
     return world.min(axis=0), world.max(axis=0)
+
+
+def conveyor_zone(data: mujoco.MjData, cmap: CellMap) -> tuple[np.ndarray, np.ndarray]:
+    """World box of the shared zone at the conveyor's pick position (robots share it by request
+    and grant: one picks while the others wait outside)."""
+    p = data.site_xpos[cmap.pick_site]
+    h = CONVEYOR_ZONE_HALF_XY_M
+    return (np.array([p[0] - h, p[1] - h, 0.0]),
+            np.array([p[0] + h, p[1] + h, CONVEYOR_ZONE_TOP_M]))

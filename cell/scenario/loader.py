@@ -97,9 +97,104 @@ def _validate(data: dict[str, Any], file: str, source: str) -> Scenario:
     """The Scenario of a TOML table; errors name `file`."""
     scenario = from_dict(Scenario, data, file)
     _check_part(scenario, file)
-    scenario = _with_robot_kind(scenario, data, file)
     scenario = _with_machines(scenario, data, file)
+    scenario = _with_pallets(scenario, data, file)
+    scenario = _with_robots(scenario, data, file)
     return dataclasses.replace(scenario, source=source)
+
+
+def _unique(items: tuple[Any, ...], key: str, file: str) -> None:
+    """Each entry of the `[[key]]` list has a name of its own."""
+    seen: dict[str, int] = {}
+    for k, item in enumerate(items):
+        if item.name in seen:
+            raise ScenarioError(f"{file}: {key}[{k}].name: expected a name of its own, got "
+                                f"'{item.name}' (the name of {key}[{seen[item.name]}])")
+        seen[item.name] = k
+
+
+def _with_pallets(scenario: Scenario, data: dict[str, Any], file: str) -> Scenario:
+    """`[[pallets]]` instead of `[pallet]`: non-empty, unique names; `pallet` is the first."""
+    if "pallets" not in data:
+        return scenario
+    if "pallet" in data:
+        raise ScenarioError(f"{file}: pallet, pallets: expected either [pallet] (one output "
+                            "pallet) or [[pallets]] (several), not both")
+    if not scenario.pallets:
+        raise ScenarioError(f"{file}: pallets: expected at least one [[pallets]] table, got none")
+    _unique(scenario.pallets, "pallets", file)
+    return dataclasses.replace(scenario, pallet=scenario.pallets[0])
+
+
+def _with_robots(scenario: Scenario, data: dict[str, Any], file: str) -> Scenario:
+    """`[[robots]]` instead of `[robot]`: unique names, each robot's kind checked; with several
+    robots each names the machines it serves and its pallet, every machine and pallet has
+    exactly one robot, and the safety devices (measured for one arm) are off."""
+    if "robots" in data and "robot" in data:
+        raise ScenarioError(f"{file}: robot, robots: expected either [robot] (one robot) or "
+                            "[[robots]] (several), not both")
+    if "robots" not in data:
+        robot = _robot_kind(scenario, scenario.robot, data.get("robot", {}), "robot", file)
+        _robot_stations(scenario, robot, "robot", file)
+        return dataclasses.replace(scenario, robot=robot)
+    if not scenario.robots:
+        raise ScenarioError(f"{file}: robots: expected at least one [[robots]] table, got none")
+    _unique(scenario.robots, "robots", file)
+    robots = tuple(_robot_kind(scenario, r, raw, f"robots[{k}]", file)
+                   for k, (r, raw) in enumerate(zip(scenario.robots, data["robots"])))
+    several = len(robots) > 1
+    if several and scenario.safety.enabled:
+        raise ScenarioError(f"{file}: safety.enabled: the safety devices are laid out and "
+                            "measured for a cell with one robot; expected false with "
+                            f"{len(robots)} [[robots]]")
+    served: dict[str, str] = {}
+    placed: dict[str, str] = {}
+    for k, robot in enumerate(robots):
+        key = f"robots[{k}]"
+        if several and not robot.machines:
+            raise ScenarioError(f"{file}: {key}.machines: expected the names of the machines "
+                                f"{robot.name} serves (a cell with several robots says which "
+                                "robot serves which machine)")
+        if several and not robot.pallet:
+            raise ScenarioError(f"{file}: {key}.pallet: expected the name of the pallet "
+                                f"{robot.name} places on")
+        _robot_stations(scenario, robot, key, file)
+        for name in robot.machines:
+            if name in served:
+                raise ScenarioError(f"{file}: {key}.machines: machine '{name}' is already "
+                                    f"served by {served[name]}; expected each machine served by "
+                                    "one robot")
+            served[name] = robot.name
+        if robot.pallet in placed:
+            raise ScenarioError(f"{file}: {key}.pallet: pallet '{robot.pallet}' is already "
+                                f"{placed[robot.pallet]}'s; expected a pallet of its own")
+        placed[robot.pallet] = robot.name
+    if several:
+        idle = [mc.name for mc in scenario.all_machines if mc.name not in served]
+        if idle:
+            raise ScenarioError(f"{file}: robots: machine '{idle[0]}' is served by no robot; "
+                                "expected it in one robot's machines")
+        unused = [p.name for p in scenario.all_pallets if p.name not in placed]
+        if unused:
+            raise ScenarioError(f"{file}: robots: pallet '{unused[0]}' has no robot; expected "
+                                "it as one robot's pallet")
+    return dataclasses.replace(scenario, robots=robots if "robots" in data else (),
+                               robot=robots[0])
+
+
+def _robot_stations(scenario: Scenario, robot: Any, key: str, file: str) -> None:
+    """The machines and the pallet a robot names exist in the cell."""
+    machines = [mc.name for mc in scenario.all_machines]
+    for i, name in enumerate(robot.machines):
+        if name not in machines:
+            raise ScenarioError(f"{file}: {key}.machines[{i}]: expected one of the cell's "
+                                f"machines ({', '.join(machines)}), got '{name}'")
+    if len(set(robot.machines)) != len(robot.machines):
+        raise ScenarioError(f"{file}: {key}.machines: a machine is named twice")
+    pallets = [p.name for p in scenario.all_pallets]
+    if robot.pallet and robot.pallet not in pallets:
+        raise ScenarioError(f"{file}: {key}.pallet: expected one of the cell's pallets "
+                            f"({', '.join(pallets)}), got '{robot.pallet}'")
 
 
 def _with_machines(scenario: Scenario, data: dict[str, Any], file: str) -> Scenario:
@@ -112,35 +207,29 @@ def _with_machines(scenario: Scenario, data: dict[str, Any], file: str) -> Scena
     machines = scenario.machines
     if not machines:
         raise ScenarioError(f"{file}: machines: expected at least one [[machines]] table, got none")
-    seen: dict[str, int] = {}
-    for k, mc in enumerate(machines):
-        if mc.name in seen:
-            raise ScenarioError(f"{file}: machines[{k}].name: expected a name of its own, got "
-                                f"'{mc.name}' (the name of machines[{seen[mc.name]}])")
-        seen[mc.name] = k
+    _unique(machines, "machines", file)
     return dataclasses.replace(scenario, machine=machines[0])
 
 
-def _with_robot_kind(scenario: Scenario, data: dict[str, Any], file: str) -> Scenario:
-    """`robot.model` follows `robot.kind` (an explicit model must be the same); a gantry and
+def _robot_kind(scenario: Scenario, robot: Any, raw: dict[str, Any], key: str,
+                file: str) -> Any:
+    """`<key>.model` follows `<key>.kind` (an explicit model must be the same); a gantry and
     the safety devices are checked against what this layout can do with them."""
-    robot = scenario.robot
-    raw = data.get("robot", {})
     if "model" in raw and robot.model != robot.kind:
-        raise ScenarioError(f"{file}: robot.model: expected '{robot.kind}' (the model of "
-                            f"robot.kind = '{robot.kind}') or no model key, got '{robot.model}'")
+        raise ScenarioError(f"{file}: {key}.model: expected '{robot.kind}' (the model of "
+                            f"{key}.kind = '{robot.kind}') or no model key, got '{robot.model}'")
     if robot.kind == "cartesian" and scenario.layout == "robot_centred":
-        raise ScenarioError(f"{file}: robot.kind: a cartesian gantry reaches down from above and "
+        raise ScenarioError(f"{file}: {key}.kind: a cartesian gantry reaches down from above and "
                             "cannot load a machining centre through its door; expected arm6, "
                             "cylindrical or polar for the robot_centred layout")
     if robot.kind != "arm6" and scenario.safety.enabled:
         raise ScenarioError(f"{file}: safety.enabled: the safety distances and brakes are "
-                            f"measured on arm6 only; expected false with robot.kind = "
+                            f"measured on arm6 only; expected false with {key}.kind = "
                             f"'{robot.kind}'")
     if robot.kind != "arm6" and robot.home_deg and len(robot.home_deg) != 6:
-        raise ScenarioError(f"{file}: robot.home_deg: expected six joint values, got "
+        raise ScenarioError(f"{file}: {key}.home_deg: expected six joint values, got "
                             f"{len(robot.home_deg)}")
-    return dataclasses.replace(scenario, robot=dataclasses.replace(robot, model=robot.kind))
+    return dataclasses.replace(robot, model=robot.kind)
 
 
 def _check_part(scenario: Scenario, file: str) -> None:

@@ -6,6 +6,7 @@ A field's metadata may carry `lo`/`hi` (inclusive range), `choices`, `length` (f
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 from cell.scenario.events import EventSpec
@@ -52,6 +53,10 @@ class RobotSpec:
                                         doc="share of each joint's rated torque (the model's "
                                         "dh.toml torque_nm) a move may use: the payload check "
                                         "slows moves to fit it; below 1 for weaker drives")
+    machines: tuple[str, ...] = spec((), doc="[[robots]]: the machining centres this robot "
+                                     "serves, by name (one robot: every machine)")
+    pallet: str = spec("", doc="[[robots]]: the output pallet this robot places on, by name "
+                       "(one robot: the cell's pallet)")
 
 
 @dataclass(frozen=True)
@@ -142,6 +147,10 @@ class Scenario:
     machines: tuple[MachineSpec, ...] = spec(
         (), doc="[[machines]]: the machining centres, when more than one")
     pallet: PalletSpec = spec(factory=PalletSpec)
+    robots: tuple[RobotSpec, ...] = spec(
+        (), doc="[[robots]]: the robots, when more than one (each serves its own machines)")
+    pallets: tuple[PalletSpec, ...] = spec(
+        (), doc="[[pallets]]: the output pallets, when more than one (one per robot)")
     safety: SafetySpec = spec(factory=SafetySpec)
     events: tuple[EventSpec, ...] = spec((), doc="[[events]]: operator, e-stop, reset, faults")
     faults: FaultsSpec = spec(factory=FaultsSpec)
@@ -151,3 +160,49 @@ class Scenario:
     def all_machines(self) -> tuple[MachineSpec, ...]:
         """The cell's machining centres in scenario order: `[[machines]]`, else the one `[machine]`."""
         return self.machines or (self.machine,)
+
+    @property
+    def all_robots(self) -> tuple[RobotSpec, ...]:
+        """The cell's robots in scenario order: `[[robots]]`, else the one `[robot]`."""
+        return self.robots or (self.robot,)
+
+    @property
+    def all_pallets(self) -> tuple[PalletSpec, ...]:
+        """The cell's output pallets in scenario order: `[[pallets]]`, else the one `[pallet]`."""
+        return self.pallets or (self.pallet,)
+
+    def served_machines(self, robot: RobotSpec) -> tuple[MachineSpec, ...]:
+        """The machining centres `robot` serves, in scenario order: those it names, else all."""
+        if not robot.machines:
+            return self.all_machines
+        return tuple(mc for mc in self.all_machines if mc.name in robot.machines)
+
+    def robot_pallet(self, robot: RobotSpec) -> PalletSpec:
+        """The output pallet `robot` places on: the one it names, else the cell's pallet."""
+        if not robot.pallet:
+            return self.all_pallets[0]
+        return next(p for p in self.all_pallets if p.name == robot.pallet)
+
+    def machine_key(self, name: str) -> str:
+        """The scenario key of machine `name`: `machines[k]`, or `machine` for the one."""
+        if not self.machines:
+            return "machine"
+        return f"machines[{[mc.name for mc in self.machines].index(name)}]"
+
+    def pallet_key(self, name: str) -> str:
+        """The scenario key of pallet `name`: `pallets[k]`, or `pallet` for the one."""
+        if not self.pallets:
+            return "pallet"
+        return f"pallets[{[p.name for p in self.pallets].index(name)}]"
+
+    def robot_key(self, name: str) -> str:
+        """The scenario key of robot `name`: `robots[k]`, or `robot` for the one."""
+        if not self.robots:
+            return "robot"
+        return f"robots[{[r.name for r in self.robots].index(name)}]"
+
+    def sub_cell(self, robot: RobotSpec) -> "Scenario":
+        """The cell as `robot` sees it: the same scenario with `robot` as its `robot` (its
+        program and controllers are built from it; `served_machines(robot)` and
+        `robot_pallet(robot)` say which stations are its own)."""
+        return dataclasses.replace(self, robot=robot)

@@ -86,12 +86,12 @@ class FaultInjector:
                                     "boolean input")
             return e.target
         if e.kind == "air_loss":
-            tools = sorted(self.plant.cmap.tools)
-            robot, _, tool = (e.target or f"{n.robot}.{tools[0]}").partition(".")
-            if robot != n.robot or tool not in tools:
+            grippers = list(self.plant.grippers)   # `r1.gA`, ... in robot and tool order
+            name = e.target or grippers[0]
+            if name not in grippers:
                 raise ScenarioError(f"{where}: air_loss target {e.target!r}: expected one of "
-                                    f"{', '.join(f'{n.robot}.{t}' for t in tools)}")
-            return tool
+                                    f"{', '.join(grippers)}")
+            return name
         if e.kind == "conveyor_jam":
             name = e.target or n.conveyor
             if name != n.conveyor:

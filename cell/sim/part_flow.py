@@ -2,9 +2,9 @@
 
 A mixin of `cell.sim.plant.Plant` (it uses the plant's MjData, cell map, ledger and log): the
 accounting a real cell's MES keeps, from part positions the plant reads, never the controllers.
-A part on a machine's fixture is `where == "fixture:<machine>"` (one naming rule for one machining
-centre or several); it is machined while that machine's spindle runs
-with its clamp closed, for that machine's `machining_time_s`.
+A part on a machine's fixture is `where == "fixture:<machine>"`, on a pallet's slot k
+`pallet:<pallet>:<k>` (one naming rule for one device or several); it is machined while that
+machine's spindle runs with its clamp closed, for that machine's `machining_time_s`.
 """
 
 from __future__ import annotations
@@ -37,12 +37,13 @@ class PartFlow:
         if self._dropped:
             self._settle_drops(t)
         self._locate(t, img, scan_s)
-        if self.pallet.swap_done(t):
-            for part in self._on_pallet():
-                part.where = "out"
-                self._park(part.body)
-                self.ledger.retire(part)
-            self.log(t, "INFO", "pallet_swap", f"{self.n.pallet} empty pallet in place")
+        for k, pallet in enumerate(self.pallets):
+            if pallet.swap_done(t):
+                for part in self._on_pallet(k):
+                    part.where = "out"
+                    self._park(part.body)
+                    self.ledger.retire(part)
+                self.log(t, "INFO", "pallet_swap", f"{pallet.name} empty pallet in place")
 
     def _arrivals(self, t: float) -> None:
         if self.arrivals.next_s > t:
@@ -109,13 +110,21 @@ class PartFlow:
                 if dist < best:
                     k, best = i, dist
             if best < 0.03:
-                part.where = f"pallet:{k}"
+                pallet, slot = self._slot_of(k)
+                part.where = f"pallet:{pallet}:{slot}"
                 if part.machined:
                     part.state = FINISHED
                     part.completed_s = t
-                    self.log(t, "INFO", "part_completed", f"part {part.id} on {self.n.pallet} slot {k}")
+                    self.log(t, "INFO", "part_completed", f"part {part.id} on {pallet} slot {slot}")
                 else:
                     self.scrap(t, part, "placed on the pallet unmachined")
+
+    def _slot_of(self, k: int) -> tuple[str, int]:
+        """Pallet name and slot number of slot k of all pallets' slots, one after the other."""
+        i = len(self._slot_base) - 1
+        while self._slot_base[i] > k:
+            i -= 1
+        return self.pallets[i].name, k - self._slot_base[i]
 
     def _in_machine(self, t: float, img, scan_s: float, part: Part, k: int) -> None:
         """A part seated on machine k's fixture: machined while its spindle runs clamped."""

@@ -23,7 +23,7 @@ class Part:
     body: int                      # pool index (not the MuJoCo body id)
     released_s: float
     state: str = WAITING
-    where: str = "conveyor"        # conveyor, robot:<tool>, fixture[:<mc>], pallet:<k>, out, floor
+    where: str = "conveyor"        # conveyor, robot:<robot>.<tool>, fixture:<mc>, pallet:<pallet>:<k>, out, floor
     machined: bool = False
     machining_s: float = 0.0
     completed_s: float | None = None

@@ -36,11 +36,18 @@ DROP_SETTLE_S = 1.0            # a part dropped in transfer falls this long, the
 
 @dataclass
 class Names:
-    """Device instance names of the cell."""
+    """Device instance names of the cell (`robot` and `pallet`: the first of `robots` and
+    `pallets`, which list every one in scenario order)."""
     robot: str
     conveyor: str
     pallet: str
     machines: tuple[str, ...]   # every machining centre, one or several, in scenario order
+    robots: tuple[str, ...] = ()
+    pallets: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        self.robots = self.robots or (self.robot,)
+        self.pallets = self.pallets or (self.pallet,)
 
     @property
     def all_machines(self) -> tuple[str, ...]:
@@ -57,7 +64,9 @@ class Plant(PartFlow):
         self.sc = scenario
         self.home_q = np.array(cmap.home_q if home_q is None else home_q, dtype=float)
         self.n = Names(scenario.robot.name, scenario.conveyor.name, scenario.pallet.name,
-                       tuple(mc.name for mc in scenario.all_machines))
+                       tuple(mc.name for mc in scenario.all_machines),
+                       tuple(rb.name for rb in scenario.all_robots),
+                       tuple(p.name for p in scenario.all_pallets))
         self.log = log or (lambda t, level, kind, detail: None)
         self.half = part_half_extents(scenario)
         self.ledger = Ledger(len(cmap.part_bodies))
@@ -73,15 +82,26 @@ class Plant(PartFlow):
             parts_on_belt=lambda: [p.body for p in self._live() if p.where == "conveyor"],
             part_dof=lambda body: int(cmap.part_dof[body]))
         self.machines = [MachineIO(mm, m, d, self.frame, self._weight_n) for mm in cmap.machines]
-        self.pallet = PalletIO(scenario.pallet.name, m, d, cmap.slot_sites,
-                               swap_time_s=scenario.pallet.swap_time_s, full=self._pallet_full,
-                               log=lambda *a: self.log(*a))
-        # One I/O block per gripper (`gA`, and `gB` of a double gripper), in tool order.
-        self.grippers = {name: GripperIO(self.n.robot, tool, m, d, cmap.part_bodies,
-                                         cmap.part_geoms, scenario.gripper.close_time_s, self)
-                         for name, tool in cmap.tools.items()}
+        # One block per pallet; `pallets[k]` holds slots `slot_base[k]` .. of `cmap.slot_sites`.
+        self.pallets: list[PalletIO] = []
+        self._slot_base: list[int] = []
+        base = 0
+        for spec, pm in zip(scenario.all_pallets, cmap.pallets):
+            self.pallets.append(PalletIO(spec.name, m, d, pm.slot_sites,
+                                         swap_time_s=spec.swap_time_s,
+                                         full=lambda k=len(self.pallets): self._pallet_full(k),
+                                         log=lambda *a: self.log(*a)))
+            self._slot_base.append(base)
+            base += len(pm.slot_sites)
+        self.pallet = self.pallets[0]
+        # One I/O block per gripper (`r1.gA`, and `r1.gB` of a double gripper) of each robot, in
+        # robot and tool order, keyed by its name.
+        self.grippers = {f"{rm.name}.{name}": GripperIO(rm.name, tool, m, d, cmap.part_bodies,
+                                                        cmap.part_geoms,
+                                                        scenario.gripper.close_time_s, self)
+                         for rm in cmap.robots for name, tool in rm.tools.items()}
         # Every device block in composition order: the order they read, write and report in.
-        self.blocks: list[DeviceIO] = [self.conveyor, *self.machines, self.pallet,
+        self.blocks: list[DeviceIO] = [self.conveyor, *self.machines, *self.pallets,
                                        *self.grippers.values()]
         self.reset()
 
@@ -100,7 +120,8 @@ class Plant(PartFlow):
             gripper.reset()
         mujoco.mj_forward(m, d)
         self.conveyor.calibrate()
-        self.pallet.swap_until = None
+        for pallet in self.pallets:
+            pallet.swap_until = None
         self._cache_views()
 
     def _cache_views(self) -> None:
@@ -173,20 +194,23 @@ class Plant(PartFlow):
         for block in self.blocks:
             block.write(t, img, scan_s)
 
-    def _pallet_full(self) -> bool:
-        return len(self._on_pallet()) >= len(self.cmap.slot_sites)
+    def _pallet_full(self, k: int = 0) -> bool:
+        return len(self._on_pallet(k)) >= self.pallets[k].n_slots
 
-    def _on_pallet(self) -> list[Part]:
-        return [p for p in self._live() if p.where.startswith("pallet:") and p.state == FINISHED]
+    def _on_pallet(self, k: int = 0) -> list[Part]:
+        """Finished parts on pallet k."""
+        prefix = f"pallet:{self.pallets[k].name}:"
+        return [p for p in self._live() if p.where.startswith(prefix) and p.state == FINISHED]
 
     def _live(self):
         """Released parts still in the cell, in release order (the ledger's `by_body`: a swapped
         out or scrapped part is retired from it), so per-scan work does not grow over a shift."""
         return self.ledger.by_body.values()
 
-    def set_air(self, tool: str, ok: bool) -> None:
-        """Air (or vacuum) of gripper `tool` on or lost; lost: no grip force (cell.sim.faults)."""
-        self.grippers[tool].set_air(ok)
+    def set_air(self, gripper: str, ok: bool) -> None:
+        """Air (or vacuum) of gripper `gripper` (`r1.gA`) on or lost; lost: no grip force
+        (cell.sim.faults)."""
+        self.grippers[gripper].set_air(ok)
 
     def set_belt_jam(self, jammed: bool) -> None:
         """A jammed belt moves no part while `run` is on (cell.sim.faults)."""
@@ -219,6 +243,6 @@ class Plant(PartFlow):
         """`part` lost by gripper `holder` in transfer: it falls, then goes out as scrap."""
         part.where = "dropped"
         self._dropped[part.id] = (t, reason)
-        self.log(t, "WARN", "part_dropped", f"part {part.id} lost by {self.n.robot}.{holder}")
+        self.log(t, "WARN", "part_dropped", f"part {part.id} lost by {holder}")
 
     # ------------------------------------------------------------------ parts

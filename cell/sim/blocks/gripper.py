@@ -52,7 +52,7 @@ class PartAccounts(Protocol):
         ...
 
     def picked(self, part: Part, holder: str) -> None:
-        """`part` is held by gripper `holder` (`gA`)."""
+        """`part` is held by gripper `holder` (`r1.gA`)."""
         ...
 
     def released(self, part: Part) -> None:
@@ -151,7 +151,7 @@ class GripperIO(DeviceIO):
                 self._loads.clear()
                 self.held = part
                 self.grasps += 1
-                self.parts.picked(part, tool.name)
+                self.parts.picked(part, self.name)
         if not grip:
             self.sealed_at, self.vacuum_pa = None, 0.0
             if self.held is not None:
@@ -207,9 +207,9 @@ class GripperIO(DeviceIO):
         if not close:
             self.parts.released(part)
         elif self._lost is not None:   # the grip gave way: physics drops the part
-            self.parts.dropped(t, part, self.tool.name, self._lost)
+            self.parts.dropped(t, part, self.name, self._lost)
         else:
-            self.parts.dropped(t, part, self.tool.name, f"dropped in transfer: {self.name} lost "
+            self.parts.dropped(t, part, self.name, f"dropped in transfer: {self.name} lost "
                                                          f"its grip ({AIR_LOSS_REASON})")
 
     def _sensed_part(self, pressed: bool = True) -> Part | None:
