@@ -23,6 +23,9 @@ With one machine this is the formula above.
 
 from __future__ import annotations
 
+import dataclasses
+from types import SimpleNamespace
+
 from typing import Any
 
 import numpy as np
@@ -73,8 +76,26 @@ def cycle_start_q(rc: Any, double: bool, machines: tuple[str, ...] = ("mc1",)) -
 
 
 def analytic_cycle(cell: Any) -> tuple[float, dict[str, float]]:
-    """(cycle time s, breakdown by element) for the cell's steady state."""
+    """(cycle time s, breakdown by element) for the cell's steady state.
+
+    With several robots each robot's own cell (its machines, its pallet) is estimated alone and
+    the robots work in parallel: the cell's cycle is 1 / sum(1 / T_r), the breakdown by robot
+    (`r1.robot_motion_s`). The shared pick zone and the conveyor's supply are left out: the
+    simulation shows what they cost.
+    """
     sc = cell.scenario
+    robots = list(getattr(cell, "robots", None) or [cell.robot])
+    if len(robots) > 1:
+        rate, breakdown = 0.0, {}
+        for rc, rs in zip(robots, sc.all_robots):
+            machines = sc.served_machines(rs)
+            own = SimpleNamespace(robot=rc, scenario=dataclasses.replace(
+                sc, robot=rs, robots=(), machine=machines[0],
+                machines=machines if len(machines) > 1 else ()))
+            t, parts = analytic_cycle(own)
+            rate += 1.0 / t
+            breakdown.update({f"{rs.name}.{k}": v for k, v in parts.items()})
+        return 1.0 / rate, breakdown
     if len(sc.all_machines) > 1:
         return _analytic_several(cell)
     rc = cell.robot

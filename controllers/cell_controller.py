@@ -9,7 +9,10 @@ the pallet's `pal1.present` / `pal1.slot<k>` / `pal1.swap`. It counts picks, loa
 places (INT signals `cell.picks` ...) and tells the conveyor controller of each pick through the
 counter `cv1.parts_taken`. With several machines (`CellConfig.machines`) it serves them in turn:
 the machine served, its *target*, is mirrored in `<cell>.target_machine`, and the machine-side
-conditions and actions read and write the target's signals (`controllers.sequences`). The
+conditions and actions read and write the target's signals (`controllers.sequences`). When the
+robot shares the pick position with other robots (`CellConfig.zone`, controllers.zone) it asks
+for the zone (`cv1.req.r1`) in the states that lead to the pick and through it, and starts the
+pick only with the grant (`cv1.grant.r1`, interlock `zone_granted`). The
 sequences are in `controllers.sequences`; wait timeouts,
 plausibility checks, missed grasps and dropped parts in `controllers.cell_faults` (alarms
 `alarm.<name>`, the protective stop `r1.stop` after a drop).
@@ -26,7 +29,7 @@ from controllers.cell_faults import FaultSupervisor
 from controllers.fault_config import FaultConfig
 from controllers.job_handshake import JobHandshake
 from controllers.pallet import PalletHandler
-from controllers.sequences import VARIANTS, machine_job, required_jobs, table_for
+from controllers.sequences import PICK_STATES, VARIANTS, machine_job, required_jobs, table_for
 from controllers.statemachine import Action, Condition, StateMachine
 
 
@@ -43,6 +46,7 @@ class CellConfig:
     name: str = "cell"
     faults: FaultConfig = field(default_factory=FaultConfig)
     machines: tuple[str, ...] = ()   # several machines, served in this order; () = (machine,)
+    zone: str = ""   # a zone shared with other robots at the conveyor's pick (controllers.zone)
 
     def __post_init__(self) -> None:
         if self.machines and self.machines[0] != self.machine:
@@ -128,6 +132,14 @@ class CellController:
         self.sm = StateMachine(table_for(c.variant, len(c.all_machines)), conditions, actions,
                                self.state_signal)
         self.faults.sm = self.sm
+        # The shared zone at the pick: asked for from the states that start the pick, through
+        # the pick and its retract (the arbiter holds the grant until the robot is out).
+        self._zone_req = f"{c.zone}.req.{r}" if c.zone else ""
+        self._zone_states = frozenset(
+            {t.source for t in self.sm.table.transitions if "job.pick" in t.actions}
+            | {t.target for t in self.sm.table.transitions if "job.pick" in t.actions}
+            | set(PICK_STATES)) if c.zone else frozenset()
+        self._zone_asked = False
 
     # --- signals -----------------------------------------------------------------------------
     def declare(self, image: SignalImage) -> None:
@@ -138,7 +150,8 @@ class CellController:
             image.declare(name, "INT", 0, f"parts counted by the cell controller: {k}")
         image.declare(self.next_slot_signal, "INT", 0, "pallet slot to place on next")
         image.declare(f"{self.config.name}.pallet_state", "INT", "in_use", "pallet handling")
-        image.declare(self._sig["parts_taken"], "INT", 0, "picks from the conveyor (counter)")
+        if self._sig["parts_taken"] not in image:   # robots sharing the conveyor share it
+            image.declare(self._sig["parts_taken"], "INT", 0, "picks from the conveyor (counter)")
         if len(self.config.all_machines) > 1:
             image.declare(self.target_signal, "INT", self.config.machine,
                           "the machine the robot serves now (in turn)")
@@ -150,7 +163,8 @@ class CellController:
         grip = tuple(f"{c.robot}.{g}.{s}" for g in c.grippers for s in ("close", "grasp_ok", "open"))
         machines = tuple(n for sig in self._machine_sig for n in sig.values())
         target = (self.target_signal,) if len(c.all_machines) > 1 else ()
-        return (*self.jobs.signals(), *grip, *self._sig.values(), *machines,
+        zone = (self._zone_req, f"{c.zone}.grant.{c.robot}") if c.zone else ()
+        return (*self.jobs.signals(), *grip, *self._sig.values(), *machines, *zone,
                 *self.pallet.signals(), self.state_signal, self.waiting_signal,
                 *self.count_signals.values(), self.next_slot_signal, *target,
                 *self.faults.signals())
@@ -167,6 +181,11 @@ class CellController:
         else:
             sm.scan(image)
         self.faults.after(t, image)
+        if self._zone_req:
+            ask = sm.state in self._zone_states
+            if ask != self._zone_asked:
+                self._zone_asked = ask
+                image[self._zone_req] = ask
         waiting = sm.waiting_for or ""
         if waiting != self._waiting_written:
             self._waiting_written = waiting
@@ -238,6 +257,11 @@ class CellController:
             Condition("slot_free", self.pallet.slot_free,
                       f"{c.pallet}.slot<k> off for the next slot k", _BLOCKED),
         ]
+        if c.zone:
+            grant = f"{c.zone}.grant.{c.robot}"
+            conds.append(Condition("zone_granted", sig(grant),
+                                   f"{grant}: the shared zone at the pick is this robot's",
+                                   _BLOCKED))
         for g in c.grippers:
             conds.append(Condition(f"grasp_sensed.{g}", sig(f"{c.robot}.{g}.grasp_ok"),
                                    f"{c.robot}.{g}.grasp_ok: part held by gripper {g}", _BUSY))
@@ -266,7 +290,8 @@ class CellController:
                 img[self._m[key]] = value
             return do
 
-        pick_guards = ("robot_ready", "raw_part_present", "pick_plausible", "gripper_open.gA")
+        pick_guards = ("robot_ready", "raw_part_present", "pick_plausible", "gripper_open.gA",
+                       *(("zone_granted",) if c.zone else ()))
         acts = [
             Action("job.home", job("home"), ("robot_ready",)),
             Action("job.pick", job("pick"), pick_guards, "to the raw part"),
@@ -342,7 +367,7 @@ class CellController:
         self.faults.on_pick()
         self.picks += 1
         image[self.count_signals["picks"]] = self.picks
-        image[self._sig["parts_taken"]] = self.picks
+        image[self._sig["parts_taken"]] = image[self._sig["parts_taken"]] + 1
 
     def _count_place(self, image: SignalImage) -> None:
         self.pallet.placed()

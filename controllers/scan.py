@@ -1,7 +1,7 @@
 """The PLC scan: every controller of the cell, run in a fixed order once per scan.
 
-Order within a scan: conveyor, machine, cell controller, then whatever is appended (the robot
-job executor, the safety monitor). A controller reads the outputs that those before it wrote in
+Order within a scan: conveyor, machines, the arbiters of shared zones, the cell controllers (one
+per robot), then whatever is appended (the robot job executors, the safety monitor). A controller reads the outputs that those before it wrote in
 the same scan, and those after it wrote in the scan before.
 """
 
@@ -15,6 +15,7 @@ from cell.signals import SignalImage
 from controllers.cell_controller import CellConfig, CellController
 from controllers.conveyor import ConveyorConfig, ConveyorController
 from controllers.machine import MachineConfig, MachineController
+from controllers.zone import ZoneArbiter, ZoneConfig
 
 
 class Scanned(Protocol):
@@ -70,14 +71,18 @@ class Controllers:
     def interlock_waits_s(self) -> dict[str, float]:
         """Seconds waited at each named interlock: the cell's by name, others prefixed by device.
 
-        E.g. `raw_part_present` (cell), `mc1.robot_clear` (the machine's own door interlock).
+        E.g. `raw_part_present` (cell), `mc1.robot_clear` (the machine's own door interlock); in
+        a cell with several robots each robot's sequence by robot (`r2.zone_granted`).
         """
         out: dict[str, float] = {}
+        several = len(self.of_type(CellController)) > 1
         for item in self.items:
             waits = getattr(item, "interlock_waits_s", None)
             if waits is None:
                 continue
-            if isinstance(item, CellController):
+            if isinstance(item, CellController) and several:   # one sequence per robot
+                out.update({f"{item.config.robot}.{k}": v for k, v in waits().items()})
+            elif isinstance(item, CellController):
                 out.update(waits())
             else:
                 prefix = getattr(getattr(item, "config", None), "name", type(item).__name__)
@@ -105,15 +110,19 @@ class Controllers:
         return out
 
 
-def build_controllers(cell: CellConfig, machine: MachineConfig | Sequence[MachineConfig],
-                      conveyor: ConveyorConfig | None = None) -> Controllers:
-    """Conveyor, machine (each of several, in order) and cell controllers in scan order (the
-    robot is appended by the caller)."""
-    conveyor = conveyor or ConveyorConfig(cell.conveyor)
+def build_controllers(cell: CellConfig | Sequence[CellConfig],
+                      machine: MachineConfig | Sequence[MachineConfig],
+                      conveyor: ConveyorConfig | None = None,
+                      zones: Sequence[ZoneConfig] = ()) -> Controllers:
+    """Conveyor, machine (each of several, in order), zone arbiters and cell controllers (one
+    per robot) in scan order (the robots are appended by the caller)."""
+    cells = [cell] if isinstance(cell, CellConfig) else list(cell)
+    conveyor = conveyor or ConveyorConfig(cells[0].conveyor)
     machines = [machine] if isinstance(machine, MachineConfig) else list(machine)
     names = tuple(m.name for m in machines)
-    if names != cell.all_machines:
+    served = tuple(m for c in cells for m in c.all_machines)
+    if names != served:
         raise ScenarioError(f"machine controllers {names} do not match the cell's machines "
-                            f"{cell.all_machines}")
+                            f"{served}")
     return Controllers([ConveyorController(conveyor), *(MachineController(m) for m in machines),
-                        CellController(cell)])
+                        *(ZoneArbiter(z) for z in zones), *(CellController(c) for c in cells)])

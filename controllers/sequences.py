@@ -30,6 +30,11 @@ VARIANTS: tuple[str, ...] = ("single", "double")
 
 _HOME_AND_PICK_JOBS: tuple[str, ...] = ("home", "pick", "pick_retract")
 
+# The states in which the robot is at the pick position or on its way in or out (the pick, the
+# grasp and its retries, the retract): a robot sharing the pick holds the zone through them.
+PICK_STATES: tuple[str, ...] = ("picking", "grasping", "regrasp_opening", "grasp_fault",
+                                "pick_retracting")
+
 
 # Robot jobs that go to one machine: with several machines each has its own, `<job>.<machine>`.
 MACHINE_JOBS: tuple[str, ...] = ("wait_machine", "load", "load_retract", "unload", "unload_retract")

@@ -18,7 +18,8 @@ from cell.build.program import Program, build_program
 from cell.build.safety_layout import WATCH_GROUPS, watch_groups
 from cell.compose.safety import CellSafety, build_safety
 from cell.kinematics.robot_kinds import kind_spec
-from cell.scenario import Scenario
+from cell.compose.robots import RobotGroup
+from cell.scenario import RobotSpec, Scenario
 from cell.signals import SignalImage
 from cell.sim.faults import FaultInjector
 from cell.sim.loop import Simulation
@@ -29,13 +30,18 @@ from controllers.fault_config import FaultConfig
 from controllers.machine import MachineConfig
 from controllers.robot import RobotController
 from controllers.scan import Controllers, build_controllers
+from controllers.zone import ZoneConfig
 
 GROUPS = {1: "robot", 2: "machine", 3: "conveyor", 4: "pallet"}
 
 
 @dataclass
 class Cell:
-    """Everything one run needs, composed from a scenario."""
+    """Everything one run needs, composed from a scenario.
+
+    `robots`, `programs` and `payload_checks` hold one entry per robot in scenario order;
+    `robot`, `program` and `payload_check` are the first's (the one robot of a one-robot cell).
+    """
     scenario: Scenario
     cmap: CellMap
     program: Program
@@ -47,41 +53,58 @@ class Cell:
     events: list[dict[str, Any]] = field(default_factory=list)
     safety: CellSafety | None = None   # when [safety] is enabled
     payload_check: PayloadCheck | None = None   # the robot's payload check (cell.build.payload)
+    robots: list[RobotController] = field(default_factory=list)
+    programs: list[Program] = field(default_factory=list)
+    payload_checks: list[PayloadCheck] = field(default_factory=list)
 
 
 def _watch(cmap: CellMap) -> tuple[np.ndarray, dict[int, str]]:
-    """Geom -> group id for the contact check (robot and gripper vs machine, conveyor, pallet)."""
+    """Geom -> group id for the contact check (each robot and its gripper vs machine, conveyor,
+    pallet, the safety devices and the other robots). The first robot is group 1, each further
+    robot a group of its own after the safety devices' (all named "robot")."""
     m = cmap.model
     mask = np.zeros(m.ngeom, dtype=np.int8)
-    robot_root = min(cmap.robot_bodies)   # the arm's base, bolted to its pedestal
+    names = {**GROUPS, **WATCH_GROUPS}
+    robot_group: dict[int, int] = {}
+    for k, rm in enumerate(cmap.robots):
+        group = 1 if k == 0 else max(names) + 1
+        names[group] = "robot"
+        root = min(rm.bodies)   # the arm's base, bolted to its pedestal
+        robot_group.update({b: group for b in rm.bodies if b != root})
     for g in range(m.ngeom):
         b = int(m.geom_bodyid[g])
-        if b in cmap.robot_bodies and b != robot_root:
-            mask[g] = 1
+        if b in robot_group:
+            mask[g] = robot_group[b]
+        elif b in cmap.robot_bodies:
+            continue
         elif b in cmap.machine_bodies:
             mask[g] = 2
         elif b in cmap.conveyor_bodies:
             mask[g] = 3
     for g, group in watch_groups(m).items():   # fence, operator, light curtain, floor mat
         mask[g] = group
-    return mask, {**GROUPS, **WATCH_GROUPS}
+    return mask, names
 
 
-def build_cell(scenario: Scenario, recorder=None) -> Cell:
-    """Compose plant, program and controllers for `scenario`."""
-    cmap = compile_cell(scenario)
-    program = build_program(scenario, cmap)
-    events: list[dict[str, Any]] = []
+@dataclass
+class _RobotParts:
+    """One robot's share of the composition: its program, controllers and payload check."""
+    program: Program
+    robot: RobotController
+    cell: CellConfig
+    machines: list[MachineConfig]
+    check: PayloadCheck
 
-    def log(t: float, level: str, kind: str, detail: str) -> None:
-        events.append({"t": round(float(t), 6), "kind": kind, "detail": detail, "level": level})
-        if recorder is not None:
-            recorder.event(t, level, kind, detail)
 
-    plant = Plant(cmap, scenario, log, home_q=program.points["home"])
-    spec = kind_spec(scenario.robot.kind)
-    rs = scenario.robot
-    check = cell_payload_check(scenario, cmap, program, spec.torque)
+def _robot_parts(scenario: Scenario, cmap: CellMap, rs: RobotSpec, zone: str) -> _RobotParts:
+    """Program, robot controller, cell controller config and machine configs of robot `rs`."""
+    sub = scenario.sub_cell(rs)
+    machines = scenario.served_machines(rs)
+    pallet = scenario.robot_pallet(rs)
+    view = cmap.view(rs.name, tuple(mc.name for mc in machines), pallet.name)
+    program = build_program(sub, view)
+    spec = kind_spec(rs.kind)
+    check = cell_payload_check(sub, view, program, spec.torque)
     robot = RobotController(
         rs.name, program.robot, spec.vmax * rs.joint_speed, spec.amax * rs.joint_accel,
         program.points, program.jobs, tools=program.tools, tcp_speed_mps=rs.tcp_speed_mps,
@@ -89,11 +112,13 @@ def build_cell(scenario: Scenario, recorder=None) -> Cell:
         zones=program.zones, timeout_s=rs.job_timeout_s, q_initial=program.points["home"],
         move_check=check.fit)
     variant = "double" if scenario.gripper.kind == "double" else "single"
-    machines = scenario.all_machines
+    several = len(scenario.all_robots) > 1
     cell_cfg = CellConfig(robot=rs.name, machine=machines[0].name,
                           machines=tuple(mc.name for mc in machines) if len(machines) > 1 else (),
-                          conveyor=scenario.conveyor.name, pallet=scenario.pallet.name,
-                          variant=variant, n_slots=len(cmap.slot_sites), name=scenario.name,
+                          conveyor=scenario.conveyor.name, pallet=pallet.name,
+                          variant=variant, n_slots=len(view.slot_sites),
+                          name=f"{scenario.name}.{rs.name}" if several else scenario.name,
+                          zone=zone,
                           faults=FaultConfig(grasp_retries=scenario.gripper.grasp_retries,
                                              machining_time_s=max(mc.machining_time_s
                                                                   for mc in machines),
@@ -104,9 +129,33 @@ def build_cell(scenario: Scenario, recorder=None) -> Cell:
     machine_cfgs = [MachineConfig(name=mc.name, machining_time_s=mc.machining_time_s,
                                   robot_zones=(f"{rs.name}.in_zone.{mc.name}",))
                     for mc in machines]
-    controllers = build_controllers(cell_cfg, machine_cfgs)
-    controllers.append(robot)
-    safety = build_safety(scenario, cmap, program.tools, plant, robot, log)
+    return _RobotParts(program, robot, cell_cfg, machine_cfgs, check)
+
+
+def build_cell(scenario: Scenario, recorder=None) -> Cell:
+    """Compose plant, programs and controllers for `scenario` (one or several robots)."""
+    cmap = compile_cell(scenario)
+    events: list[dict[str, Any]] = []
+
+    def log(t: float, level: str, kind: str, detail: str) -> None:
+        events.append({"t": round(float(t), 6), "kind": kind, "detail": detail, "level": level})
+        if recorder is not None:
+            recorder.event(t, level, kind, detail)
+
+    robots = scenario.all_robots
+    # Robots that share the conveyor's pick take turns in its zone (controllers.zone).
+    zone = ZoneConfig(scenario.conveyor.name, tuple(r.name for r in robots)) \
+        if len(robots) > 1 else None
+    parts = [_robot_parts(scenario, cmap, rs, zone.name if zone else "") for rs in robots]
+    first = parts[0]
+    plant = Plant(cmap, scenario, log,
+                  home_q=np.concatenate([p.program.points["home"] for p in parts]))
+    controllers = build_controllers([p.cell for p in parts],
+                                    [mc for p in parts for mc in p.machines],
+                                    zones=[zone] if zone else [])
+    for p in parts:
+        controllers.append(p.robot)
+    safety = build_safety(scenario, cmap, first.program.tools, plant, first.robot, log)
     io_blocks = [safety.io] if safety is not None else []
     if safety is not None:
         controllers.insert(0, safety.controller)   # the safety monitor scans first
@@ -115,10 +164,15 @@ def build_cell(scenario: Scenario, recorder=None) -> Cell:
     controllers.declare(image)
     controllers.check_signals(image)
     io_blocks.append(FaultInjector(plant, scenario.events, image, scenario.source or scenario.name))
-    servo = safety.servo if safety is not None else robot
+    if safety is not None:
+        servo = safety.servo
+    else:
+        servo = first.robot if len(parts) == 1 else RobotGroup([p.robot for p in parts])
     sim = Simulation(plant, image, servo, [controllers], scan_s=scenario.run.scan_s,
                      path_rate_hz=scenario.run.path_rate_hz, source=scenario.source or scenario.name,
                      watch=_watch(cmap), recorder=recorder, io_blocks=io_blocks,
-                     skip_quiescent=scenario.run.skip_quiescent, motion=robot)
-    return Cell(scenario, cmap, program, plant, image, controllers, robot, sim, events, safety,
-                check)
+                     skip_quiescent=scenario.run.skip_quiescent,
+                     motion=first.robot if len(parts) == 1 else servo)
+    return Cell(scenario, cmap, first.program, plant, image, controllers, first.robot, sim,
+                events, safety, first.check, robots=[p.robot for p in parts],
+                programs=[p.program for p in parts], payload_checks=[p.check for p in parts])

@@ -153,8 +153,9 @@ class Simulation:
         if not hit.any():
             return
         for g1, g2 in geoms[hit]:
-            groups = (self._watch_names[int(self._watch_mask[g1])], self._watch_names[int(self._watch_mask[g2])])
-            if groups[0] != groups[1] and "robot" in groups:
+            ids = (int(self._watch_mask[g1]), int(self._watch_mask[g2]))
+            groups = (self._watch_names[ids[0]], self._watch_names[ids[1]])
+            if ids[0] != ids[1] and "robot" in groups:   # two robots are two groups
                 a, b = self.plant.m.geom(int(g1)).name, self.plant.m.geom(int(g2)).name
                 if self.contacts.note(t, a, b):
                     self.plant.log(t, "ERROR", "collision", f"{a} touches {b}")
