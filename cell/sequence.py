@@ -1,10 +1,11 @@
 """`workcell sequence SCENARIO`: the cell's state tables and the robot's jobs with element times.
 
-Prints, for the composed cell of a scenario (nothing is simulated): the conveyor's, the machine's
-and the cell controller's state tables (with the pallet handling), each as the controller itself
-describes it; then the robot jobs of one steady cycle in the order the cell controller starts
-them, every move with its motion type, target point and planned time, each job planned from
-where the previous one ends (the element times of the analytic estimate); then the estimate.
+Prints, for the composed cell of a scenario (nothing is simulated): the conveyor's, the machines'
+and the cell controllers' state tables (one per robot, with its pallet handling; the arbiter of a
+shared zone), each as the controller itself describes it; then each robot's jobs of one steady
+cycle in the order its cell controller starts them, every move with its motion type, target point
+and planned time, each job planned from where the previous one ends (the element times of the
+analytic estimate); then the estimate.
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ import numpy as np
 
 from cell.analytic import analytic_cycle, cycle_jobs, cycle_start_q
 from cell.runner import Cell, build_cell
-from cell.scenario import load
+from cell.scenario import RobotSpec, load
 from controllers.robot import RobotController
 from controllers.robot_planner import PlanningError
 
@@ -27,14 +28,19 @@ def describe_sequence(scenario_name: str | None) -> str:
     header = (f"{scenario.source}: {scenario.name}, gripper {scenario.gripper.kind}, "
               f"PLC scan {scenario.run.scan_s * 1000:g} ms, robot path rate "
               f"{scenario.run.path_rate_hz:g} Hz")
-    return "\n\n".join([header, *tables, robot_cycle_table(cell), _estimate(cell)])
+    robots = zip(cell.robots or [cell.robot], cell.scenario.all_robots)
+    cycles = [robot_cycle_table(cell, rc, rs) for rc, rs in robots]
+    return "\n\n".join([header, *tables, *cycles, _estimate(cell)])
 
 
-def robot_cycle_table(cell: Cell) -> str:
-    """The robot jobs of one steady cycle, each move with its planned time (s)."""
-    rc = cell.robot
+def robot_cycle_table(cell: Cell, rc: RobotController | None = None,
+                      rs: RobotSpec | None = None) -> str:
+    """The jobs of one steady cycle of robot `rc` (default: the first), each move with its
+    planned time (s)."""
+    rc = rc or cell.robot
+    rs = rs or cell.scenario.robot
     double = cell.scenario.gripper.kind == "double"
-    machines = tuple(mc.name for mc in cell.scenario.all_machines)
+    machines = tuple(mc.name for mc in cell.scenario.served_machines(rs))
     q = cycle_start_q(rc, double, machines)
     rows: list[tuple[str, str, str, str, str]] = []
     total = 0.0

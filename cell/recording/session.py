@@ -144,14 +144,13 @@ class CellRecorder:
         rec = Recorder(model, recording_id_seed=recording_seed(self.scenario),
                        rate_hz=self.rate_hz)
         self.recorder = rec
-        self._robot = self.scenario.robot.name
-        self._reduced = f"{self._robot}.reduced_speed"
-        self._has_reduced = self._reduced in image
+        # Per robot: name, joint, velocity and actuator indices, TCP site, reduced-speed signal.
+        self._robots = []
+        for rm in cmap.robots:
+            reduced = f"{rm.name}.reduced_speed"
+            self._robots.append((rm.name, _index(rm.qpos), _index(rm.dof), _index(rm.act),
+                                 int(rm.tcp_site), reduced if reduced in image else None))
         self._image = image
-        self._qpos = _index(cmap.robot_qpos)
-        self._qvel = _index(cmap.robot_dof)
-        self._act = _index(cmap.robot_act)
-        self._tcp = int(cmap.tcp_site)
         self._vel = np.zeros(6)
         self._model = model
         # Geoms whose colour the plant changes at run time: the parts and every machine's lamp.
@@ -160,10 +159,11 @@ class CellRecorder:
                                  dtype=np.intp)
         rec.log_static_geometry(changing_colour=lamps)
         rec.frame_working_area(station_points(cmap))
-        # The robot's work volume (envelope of its wrist centre) in world coordinates.
-        kind = self.scenario.robot.kind
-        world_T_mount = cell.program.robot.base @ np.linalg.inv(kind_spec(kind).mount_T_frame0)
-        rec.log_static(work_volume_entity(self._robot), [envelope_archetype(kind, world_T_mount)])
+        # Each robot's work volume (envelope of its wrist centre) in world coordinates.
+        programs = getattr(cell, "programs", None) or [cell.program]
+        for rs, program in zip(self.scenario.all_robots, programs):
+            world_T_mount = program.robot.base @ np.linalg.inv(kind_spec(rs.kind).mount_T_frame0)
+            rec.log_static(work_volume_entity(rs.name), [envelope_archetype(rs.kind, world_T_mount)])
         self._all_rgba = model.geom_rgba
         self._rgba = np.array(model.geom_rgba[self._watched])
         self._rgba_bytes = model.geom_rgba.tobytes()
@@ -181,12 +181,12 @@ class CellRecorder:
         rec = self.recorder
         rec.frame(t, d)
         m = self._model
-        mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_SITE, self._tcp, self._vel, 0)
-        limit = REDUCED_SPEED_MPS if self._has_reduced and self._image[self._reduced] else math.inf
         v = self._vel        # [angular; linear] velocity of the TCP site, world orientation
-        rec.robot(t, d.qpos[self._qpos], d.qvel[self._qvel], d.actuator_force[self._act],
-                  d.site_xpos[self._tcp], math.hypot(v[3], v[4], v[5]), limit,
-                  robot=self._robot)
+        for name, qpos, qvel, act, tcp, reduced in self._robots:
+            mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_SITE, tcp, v, 0)
+            limit = REDUCED_SPEED_MPS if reduced is not None and self._image[reduced] else math.inf
+            rec.robot(t, d.qpos[qpos], d.qvel[qvel], d.actuator_force[act], d.site_xpos[tcp],
+                      math.hypot(v[3], v[4], v[5]), limit, robot=name)
         self._sync_colours(t)
         self._last_frame_t = t
 

@@ -5,7 +5,7 @@ times, throughput: cell.report.production), the controllers (utilization, waits 
 the analytic estimate (cell.analytic), the simulation (contacts, timing, signal changes), the
 timeline (cell.timeline), the safety devices (`CellSafety.report`, or
 `cell.sim.safety_io.disabled_safety_section` for a cell without them) and the fault supervision
-(cell.fault_report). Every key is always present, whatever the cell holds; `schema.json` in
+(cell.fault_report), each robot's share (`robots`). Every key is always present, whatever the cell holds; `schema.json` in
 this package is the JSON Schema of the result. The keys are a contract users script against:
 extend them, never rename or drop them.
 """
@@ -22,6 +22,8 @@ from cell.report.production import production_section, scrapped_parts
 from cell.sim.parts import Ledger
 from cell.sim.safety_io import disabled_safety_section
 from cell.timeline import timeline_intervals
+from controllers.cell_controller import CellController
+from controllers.zone import ZoneArbiter
 
 
 def build_report(*, scenario: str, ledger: Ledger, sim_time_s: float, wall_time_s: float,
@@ -66,11 +68,30 @@ def safety_section(cell: Any, sim_time_s: float, parts_completed: int) -> dict[s
     return cell.safety.report(sim_time_s, parts_completed)
 
 
-def _payload(cell: Any) -> dict[str, Any]:
-    """The `payload` section: the payload check's findings on the moves the robot ran."""
-    check = cell.payload_check
-    return payload_section(cell.robot.load_log, check.payload if check else None,
+def _payload(robot: Any, check: Any) -> dict[str, Any]:
+    """A `payload` section: the payload check's findings on the moves `robot` ran."""
+    return payload_section(robot.load_log, check.payload if check else None,
                            check.rated if check else [])
+
+
+def robots_section(cell: Any) -> dict[str, Any]:
+    """The `robots` section: per robot its stations, parts handled, shared zone and payload."""
+    robots = getattr(cell, "robots", None) or [cell.robot]
+    checks = getattr(cell, "payload_checks", None) or [cell.payload_check]
+    sequences = {cc.config.robot: cc for cc in cell.controllers.of_type(CellController)}
+    arbiters = {a.config.name: a for a in cell.controllers.of_type(ZoneArbiter)}
+    out: dict[str, Any] = {}
+    for rc, check in zip(robots, checks):
+        cc = sequences[rc.name]
+        zone = cc.config.zone or None
+        out[rc.name] = {
+            "machines": list(cc.config.all_machines), "pallet": cc.config.pallet,
+            "picks": cc.picks, "loads": cc.loads, "unloads": cc.unloads, "places": cc.places,
+            "zone": zone,
+            "zone_grants": arbiters[zone].grants[rc.name] if zone in arbiters else 0,
+            "zone_wait_s": cc.interlock_waits_s().get("zone_granted", 0.0),
+            "payload": _payload(rc, check)}
+    return out
 
 
 def make_report(cell: Any, wall_time_s: float) -> dict[str, Any]:
@@ -83,7 +104,8 @@ def make_report(cell: Any, wall_time_s: float) -> dict[str, Any]:
              "timeline": timeline_intervals(cell),
              "safety": safety_section(cell, sim_t, ledger.counts()["parts_completed"]),
              "faults": faults_section(cell),
-             "payload": _payload(cell),
+             "payload": _payload(cell.robot, cell.payload_check),
+             "robots": robots_section(cell),
              "halt": halt_section(cell),
              "devices": {b.name: b.report(sim_t) for b in cell.plant.blocks}}
     return build_report(scenario=cell.scenario.name, ledger=ledger, sim_time_s=sim_t,
