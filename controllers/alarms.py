@@ -37,6 +37,7 @@ class AlarmRecord:
     t_on: float
     detail: str = ""
     t_off: float | None = None
+    prefix: str = PREFIX
 
     def duration_s(self, t_end: float) -> float:
         """Seconds active, up to `t_end` while still active."""
@@ -44,23 +45,28 @@ class AlarmRecord:
 
     def as_dict(self, t_end: float) -> dict[str, object]:
         """JSON-ready record."""
-        return {"name": self.name, "signal": f"{PREFIX}.{self.name}", "t_on": self.t_on,
+        return {"name": self.name, "signal": f"{self.prefix}.{self.name}", "t_on": self.t_on,
                 "t_off": self.t_off, "duration_s": self.duration_s(t_end), "detail": self.detail}
 
 
 class Alarms:
-    """Declared alarm names (name -> what it means) and the record of raises and clears."""
+    """Declared alarm names (name -> what it means) and the record of raises and clears.
 
-    def __init__(self, names: Mapping[str, str]) -> None:
+    The signals are `<prefix>.<name>`: `alarm.robot_fault`, or with one panel per robot in a cell
+    of several, `alarm.r2.robot_fault` (prefix `alarm.r2`).
+    """
+
+    def __init__(self, names: Mapping[str, str], prefix: str = PREFIX) -> None:
         self.docs = dict(names)
+        self.prefix = prefix
         self.records: list[AlarmRecord] = []
         self._open: dict[str, AlarmRecord] = {}
-        self.count_signal = f"{PREFIX}.count"
-        self.active_signal = f"{PREFIX}.active"
+        self.count_signal = f"{prefix}.count"
+        self.active_signal = f"{prefix}.active"
 
     def signal(self, name: str) -> str:
         """The INT signal of alarm `name`."""
-        return f"{PREFIX}.{name}"
+        return f"{self.prefix}.{name}"
 
     def declare(self, image: SignalImage) -> None:
         """Declare `alarm.<name>` for every alarm, `alarm.active` and `alarm.count`."""
@@ -87,7 +93,7 @@ class Alarms:
             raise ScenarioError(f"unknown alarm {name!r}; alarms: {', '.join(sorted(self.docs))}")
         if name in self._open:
             return False
-        rec = AlarmRecord(name, float(t), detail)
+        rec = AlarmRecord(name, float(t), detail, prefix=self.prefix)
         self._open[name] = rec
         self.records.append(rec)
         image[self.signal(name)] = True

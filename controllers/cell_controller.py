@@ -47,6 +47,7 @@ class CellConfig:
     faults: FaultConfig = field(default_factory=FaultConfig)
     machines: tuple[str, ...] = ()   # several machines, served in this order; () = (machine,)
     zone: str = ""   # a zone shared with other robots at the conveyor's pick (controllers.zone)
+    alarms: str = "alarm"   # prefix of its alarm signals (`alarm.r2` in a cell of several robots)
 
     def __post_init__(self) -> None:
         if self.machines and self.machines[0] != self.machine:
@@ -125,7 +126,8 @@ class CellController:
         conditions = self._conditions()
         self.faults = FaultSupervisor(r, c.all_machines, cv, c.grippers, c.variant, c.faults,
                                       self.jobs,
-                                      tuple(n for n, x in conditions.items() if x.interlock))
+                                      tuple(n for n, x in conditions.items() if x.interlock),
+                                      alarm_prefix=c.alarms)
         conditions.update({x.name: x for x in self.faults.conditions()})
         actions = self._actions()
         actions.update({x.name: x for x in self.faults.actions()})

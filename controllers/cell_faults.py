@@ -63,7 +63,7 @@ class FaultSupervisor:
 
     def __init__(self, robot: str, machines: tuple[str, ...], conveyor: str,
                  grippers: tuple[str, ...], variant: str, cfg: FaultConfig, jobs: JobHandshake,
-                 interlocks: tuple[str, ...]) -> None:
+                 interlocks: tuple[str, ...], alarm_prefix: str = "alarm") -> None:
         self.cfg = cfg
         self.jobs = jobs
         self.grippers = grippers
@@ -91,7 +91,7 @@ class FaultSupervisor:
         names = dict(PRIMARY_ALARMS)
         names.update({f"{n}_timeout": f"waited longer than {s:g} s at interlock {n}"
                       for n, s in self.timeout_of.items() if s is not None})
-        self.alarms = Alarms(names)
+        self.alarms = Alarms(names, alarm_prefix)
         self.retries = 0
         self.retries_total = 0
         self.drops = 0
@@ -180,8 +180,9 @@ class FaultSupervisor:
                 Action("job.drop_retract", self._job_retract, ("robot_ready",),
                        "back out of the station the interrupted job ended at")]
         for name in ("grasp_failed", "part_dropped"):
-            acts.append(Action(f"alarm_on.{name}", alarm(name, True), (), f"alarm.{name} on"))
-            acts.append(Action(f"alarm_off.{name}", alarm(name, False), (), f"alarm.{name} off"))
+            sig = self.alarms.signal(name)
+            acts.append(Action(f"alarm_on.{name}", alarm(name, True), (), f"{sig} on"))
+            acts.append(Action(f"alarm_off.{name}", alarm(name, False), (), f"{sig} off"))
         return acts
 
     @property

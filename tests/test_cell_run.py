@@ -61,7 +61,7 @@ def _run(name: str, parts: int) -> Run:
         for p in ledger.parts:
             if p.where.startswith("pallet:"):
                 body = cmap.part_bodies[p.body]
-                run.resting[p.id] = (int(p.where[7:]), d.xpos[body].copy(),
+                run.resting[p.id] = (int(p.where.rsplit(":", 1)[1]), d.xpos[body].copy(),
                                      d.xmat[body].reshape(3, 3).copy())
         if d.ncon == 0:
             return

@@ -146,3 +146,28 @@ def test_a_bad_two_robot_cell_is_one_line_and_exit_2(case, edits, words, tmp_pat
     assert len(err) == 1 and str(path) in err[0], err
     for word in words:
         assert word in err[0], err[0]
+
+
+def test_a_drop_at_one_robot_stops_that_robot_only(tmp_path):
+    """Air lost at r2's gripper while it carries a part to its machine (r2 holds it from 12.5 s to
+    15.3 s in this cell): r2 drops it, stops on its own alarm and recovers by itself after
+    faults.auto_recover_s; r1 goes on producing meanwhile, and its alarms stay quiet."""
+    from cell.runner import run_scenario
+    from cell.scenario.loader import SCENARIOS_DIR
+    text = (SCENARIOS_DIR / f"{NAME}.toml").read_text()
+    text += '\n[[events]]\nt_s = 13.5\nkind = "air_loss"\ntarget = "r2.gA"\nduration_s = 1.0\n'
+    path = tmp_path / "drop.toml"
+    path.write_text(text)
+    report = run_scenario(str(path), parts=0, duration_s=70.0)
+    alarms = [(e["t"], e["detail"]) for e in report["events"] if e["kind"] == "alarm"]
+    assert any(d == "r2.part_dropped raised" for _, d in alarms), alarms
+    assert not any(d.startswith("r1.") for _, d in alarms), alarms
+    t_drop = next(t for t, d in alarms if d == "r2.part_dropped raised")
+    assert 13.5 <= t_drop < 15.3
+    scrapped = report["scrapped"]
+    assert len(scrapped) == 1 and "dropped" in scrapped[0]["reason"]
+    done = [(e["t"], e["detail"]) for e in report["events"] if e["kind"] == "part_completed"]
+    assert sum(" on pal1 " in d and t > t_drop for t, d in done) >= 2   # r1 went on
+    assert any(" on pal2 " in d and t > t_drop for t, d in done)         # r2 recovered
+    assert report["parts_released"] == (report["parts_completed"] + report["parts_in_process"]
+                                        + report["parts_waiting"] + report["parts_scrapped"])

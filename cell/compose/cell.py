@@ -118,7 +118,7 @@ def _robot_parts(scenario: Scenario, cmap: CellMap, rs: RobotSpec, zone: str) ->
                           conveyor=scenario.conveyor.name, pallet=pallet.name,
                           variant=variant, n_slots=len(view.slot_sites),
                           name=f"{scenario.name}.{rs.name}" if several else scenario.name,
-                          zone=zone,
+                          zone=zone, alarms=f"alarm.{rs.name}" if several else "alarm",
                           faults=FaultConfig(grasp_retries=scenario.gripper.grasp_retries,
                                              machining_time_s=max(mc.machining_time_s
                                                                   for mc in machines),

@@ -28,7 +28,8 @@ from cell.signals import SignalImage
 FAULT_KINDS: tuple[str, ...] = ("machine_fault", "sensor_force", "part_misfeed", "air_loss",
                                 "conveyor_jam")
 ALARM_PREFIX = "alarm."
-_ALARM_BOOK = ("alarm.active", "alarm.count")  # summary signals, not alarms themselves
+# Summary signals, not alarms themselves: `alarm.active`, `alarm.count` (`alarm.r2.active` ...).
+_ALARM_BOOK = ("active", "count")
 
 
 @dataclass
@@ -151,7 +152,7 @@ class FaultInjector:
             return
         for i in range(self._mark, len(changes)):
             _, name, value = changes[i]
-            if name.startswith(ALARM_PREFIX) and name not in _ALARM_BOOK:
+            if name.startswith(ALARM_PREFIX) and name.rsplit(".", 1)[-1] not in _ALARM_BOOK:
                 alarm = name[len(ALARM_PREFIX):]
                 if value:
                     self.plant.log(t, "ERROR", "alarm", f"{alarm} raised")
