@@ -26,10 +26,13 @@ def check_scenario(name: str | None) -> str:
     except PlanningError as exc:
         raise ScenarioError(f"{source}: robot program: {exc}") from None
     m = cell.cmap.model
-    program = cell.program
+    programs = cell.programs or [cell.program]
+    points = sum(len(p.points) for p in programs)
+    jobs = sum(len(p.jobs) for p in programs)
+    robots = f"{len(programs)} robots, " if len(programs) > 1 else ""
     lines = [f"{source}: ok",
-             f"  layout {scenario.layout}, gripper {scenario.gripper.kind}, "
-             f"{len(program.points)} taught points, {len(program.jobs)} jobs, all within reach",
+             f"  layout {scenario.layout}, {robots}gripper {scenario.gripper.kind}, "
+             f"{points} taught points, {jobs} jobs, all within reach",
              f"  model: {m.nbody} bodies, {m.ngeom} geoms, {m.nu} actuators, {m.nsensor} sensors, "
              f"timestep {m.opt.timestep * 1000:g} ms",
              f"  PLC scan {scenario.run.scan_s * 1000:g} ms ({cell.sim.n_scan} steps), path rate "
