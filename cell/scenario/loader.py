@@ -97,8 +97,8 @@ def _validate(data: dict[str, Any], file: str, source: str) -> Scenario:
     """The Scenario of a TOML table; errors name `file`."""
     scenario = from_dict(Scenario, data, file)
     _check_part(scenario, file)
-    scenario = _with_machines(scenario, data, file)
-    scenario = _with_pallets(scenario, data, file)
+    scenario = _one_or_many(scenario, data, file, "machine", "machines", "one machining centre")
+    scenario = _one_or_many(scenario, data, file, "pallet", "pallets", "one output pallet")
     scenario = _with_robots(scenario, data, file)
     return dataclasses.replace(scenario, source=source)
 
@@ -113,17 +113,20 @@ def _unique(items: tuple[Any, ...], key: str, file: str) -> None:
         seen[item.name] = k
 
 
-def _with_pallets(scenario: Scenario, data: dict[str, Any], file: str) -> Scenario:
-    """`[[pallets]]` instead of `[pallet]`: non-empty, unique names; `pallet` is the first."""
-    if "pallets" not in data:
+def _one_or_many(scenario: Scenario, data: dict[str, Any], file: str, one: str, many: str,
+                 what: str) -> Scenario:
+    """`[[many]]` instead of `[one]` (`what` the one is): non-empty, unique names; `one` is then
+    the first of them."""
+    if many not in data:
         return scenario
-    if "pallet" in data:
-        raise ScenarioError(f"{file}: pallet, pallets: expected either [pallet] (one output "
-                            "pallet) or [[pallets]] (several), not both")
-    if not scenario.pallets:
-        raise ScenarioError(f"{file}: pallets: expected at least one [[pallets]] table, got none")
-    _unique(scenario.pallets, "pallets", file)
-    return dataclasses.replace(scenario, pallet=scenario.pallets[0])
+    if one in data:
+        raise ScenarioError(f"{file}: {one}, {many}: expected either [{one}] ({what}) or "
+                            f"[[{many}]] (several), not both")
+    items = getattr(scenario, many)
+    if not items:
+        raise ScenarioError(f"{file}: {many}: expected at least one [[{many}]] table, got none")
+    _unique(items, many, file)
+    return dataclasses.replace(scenario, **{one: items[0]})
 
 
 def _with_robots(scenario: Scenario, data: dict[str, Any], file: str) -> Scenario:
@@ -195,20 +198,6 @@ def _robot_stations(scenario: Scenario, robot: Any, key: str, file: str) -> None
     if robot.pallet and robot.pallet not in pallets:
         raise ScenarioError(f"{file}: {key}.pallet: expected one of the cell's pallets "
                             f"({', '.join(pallets)}), got '{robot.pallet}'")
-
-
-def _with_machines(scenario: Scenario, data: dict[str, Any], file: str) -> Scenario:
-    """`[[machines]]` instead of `[machine]`: non-empty, unique names; `machine` is the first."""
-    if "machines" not in data:
-        return scenario
-    if "machine" in data:
-        raise ScenarioError(f"{file}: machine, machines: expected either [machine] (one machining "
-                            "centre) or [[machines]] (several), not both")
-    machines = scenario.machines
-    if not machines:
-        raise ScenarioError(f"{file}: machines: expected at least one [[machines]] table, got none")
-    _unique(machines, "machines", file)
-    return dataclasses.replace(scenario, machine=machines[0])
 
 
 def _robot_kind(scenario: Scenario, robot: Any, raw: dict[str, Any], key: str,
