@@ -28,7 +28,8 @@ from cell.signals import SignalImage
 FAULT_KINDS: tuple[str, ...] = ("machine_fault", "sensor_force", "part_misfeed", "air_loss",
                                 "conveyor_jam")
 ALARM_PREFIX = "alarm."
-_ALARM_BOOK = ("alarm.active", "alarm.count")  # summary signals, not alarms themselves
+# Summary signals, not alarms themselves: `alarm.active`, `alarm.count` (`alarm.r2.active` ...).
+_ALARM_BOOK = ("active", "count")
 
 
 @dataclass
@@ -86,12 +87,12 @@ class FaultInjector:
                                     "boolean input")
             return e.target
         if e.kind == "air_loss":
-            tools = sorted(self.plant.cmap.tools)
-            robot, _, tool = (e.target or f"{n.robot}.{tools[0]}").partition(".")
-            if robot != n.robot or tool not in tools:
+            grippers = list(self.plant.grippers)   # `r1.gA`, ... in robot and tool order
+            name = e.target or grippers[0]
+            if name not in grippers:
                 raise ScenarioError(f"{where}: air_loss target {e.target!r}: expected one of "
-                                    f"{', '.join(f'{n.robot}.{t}' for t in tools)}")
-            return tool
+                                    f"{', '.join(grippers)}")
+            return name
         if e.kind == "conveyor_jam":
             name = e.target or n.conveyor
             if name != n.conveyor:
@@ -151,7 +152,7 @@ class FaultInjector:
             return
         for i in range(self._mark, len(changes)):
             _, name, value = changes[i]
-            if name.startswith(ALARM_PREFIX) and name not in _ALARM_BOOK:
+            if name.startswith(ALARM_PREFIX) and name.rsplit(".", 1)[-1] not in _ALARM_BOOK:
                 alarm = name[len(ALARM_PREFIX):]
                 if value:
                     self.plant.log(t, "ERROR", "alarm", f"{alarm} raised")
