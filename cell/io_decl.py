@@ -82,3 +82,43 @@ def robot_signals(robot: str, zones: tuple[str, ...] = ()) -> tuple[SignalDecl, 
         SignalDecl(f"{p}.fault_reason", "INT", "", "why the robot faulted"),
         SignalDecl(f"{p}.at_home", "DI", False, "measured joints at the home point"),
     ) + tuple(SignalDecl(f"{p}.in_zone.{z}", "DI", False, f"robot inside zone {z}") for z in zones)
+
+
+# The safety devices of a cell (one set of each: a light curtain and a gated fence at the access
+# side, a floor mat in front of it, an e-stop and a reset button, a scanner for speed and
+# separation monitoring) wire their inputs under `safety.`, to the safety controller
+# (controllers/safety.py), which also declares what it watches; the image checks the two agree.
+def light_curtain_signals() -> tuple[SignalDecl, ...]:
+    """A type 4 light curtain across the access opening: its OSSD output, True = every beam clear."""
+    return (SignalDecl("safety.curtain_clear", "DI", True, "light curtain clear (no beam broken)"),)
+
+
+def floor_mat_signals() -> tuple[SignalDecl, ...]:
+    """A pressure-sensitive floor mat in the warning zone: True = someone stands on it."""
+    return (SignalDecl("safety.mat_pressed", "DI", False, "person on the floor mat"),)
+
+
+def gate_signals() -> tuple[SignalDecl, ...]:
+    """The fence's gate with its interlock switch: True = the gate is closed."""
+    return (SignalDecl("safety.gate_closed", "DI", True, "fence gate closed (interlock switch)"),)
+
+
+def estop_signals() -> tuple[SignalDecl, ...]:
+    """An emergency stop button (NC contacts): True = not pressed."""
+    return (SignalDecl("safety.estop_ok", "DI", True, "emergency stop not pressed"),)
+
+
+def reset_button_signals() -> tuple[SignalDecl, ...]:
+    """The safety reset push button: True while it is held."""
+    return (SignalDecl("safety.reset", "DI", False, "safety reset button held"),)
+
+
+def safety_scanner_signals() -> tuple[SignalDecl, ...]:
+    """A safety laser scanner measuring the operator's distance to the robot, m (1e9: nobody)."""
+    return (SignalDecl("safety.operator_distance_m", "AI", 1.0e9,
+                       "sensed distance from the operator to the robot, m"),)
+
+
+def drive_power_signals() -> tuple[SignalDecl, ...]:
+    """The robot drives' safe torque off input, from the safety controller: True = powered."""
+    return (SignalDecl("safety.power_on", "DO", True, "drive power (False: safe torque off)"),)

@@ -18,7 +18,7 @@ from cell.signals import SignalImage
 from cell.sim.faults import FAULT_KINDS, FaultInjector
 from cell.sim.parts import ArrivalSchedule
 from cell.sim.plant import Names
-from cell.sim.safety_io import HANDLED_KINDS
+from cell.sim.safety_events import HANDLED_KINDS
 
 SCAN_S = 0.01
 PERIOD_S = 8.0

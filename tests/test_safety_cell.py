@@ -28,7 +28,8 @@ from cell.scenario import load
 from cell.scenario.events import EventSpec
 from cell.sim.parts import FINISHED, IN_PROCESS, SCRAPPED, WAITING
 from cell.sim.safety_beams import BeamCaster
-from cell.sim.safety_io import MAT_RELEASE_DELAY_S, OPERATOR_HALF_BREADTH_M
+from cell.sim.blocks.floor_mat import MAT_RELEASE_DELAY_S
+from cell.sim.blocks.safety_scanner import OPERATOR_HALF_BREADTH_M
 
 REDUCED_MPS = 0.250        # ISO 10218-1 5.6
 STANDSTILL_MPS = 0.001     # the brief's standstill: TCP below 1 mm/s
@@ -337,7 +338,7 @@ def test_opening_the_gate_is_a_protective_stop_until_closed_and_reset() -> None:
 
 def test_every_safety_event_kind_is_declared_and_handled() -> None:
     from cell.scenario.events import EVENT_KINDS
-    from cell.sim.safety_io import HANDLED_KINDS
+    from cell.sim.safety_events import HANDLED_KINDS
     assert set(HANDLED_KINDS) <= set(EVENT_KINDS)
     assert {"operator_walk", "estop_press", "estop_release", "reset", "gate_open",
             "gate_close"} == set(HANDLED_KINDS)

@@ -162,6 +162,8 @@ def build_cell(scenario: Scenario, recorder=None) -> Cell:
     image = SignalImage()
     plant.declare(image)
     controllers.declare(image)
+    if safety is not None:
+        safety.io.declare(image)   # the safety devices' signals (cell.io_decl), as the controller's
     controllers.check_signals(image)
     io_blocks.append(FaultInjector(plant, scenario.events, image, scenario.source or scenario.name))
     if safety is not None:

@@ -4,7 +4,7 @@ Each section comes from the piece that holds its data: the part ledger (counts, 
 times, throughput: cell.report.production), the controllers (utilization, waits at interlocks),
 the analytic estimate (cell.analytic), the simulation (contacts, timing, signal changes), the
 timeline (cell.timeline), the safety devices (`CellSafety.report`, or
-`cell.sim.safety_io.disabled_safety_section` for a cell without them) and the fault supervision
+`cell.sim.safety_record.disabled_safety_section` for a cell without them) and the fault supervision
 (cell.fault_report), each robot's share (`robots`). Every key is always present, whatever the cell holds; `schema.json` in
 this package is the JSON Schema of the result. The keys are a contract users script against:
 extend them, never rename or drop them.
@@ -20,7 +20,7 @@ from cell.halt import halt_section
 from cell.payload_report import payload_section
 from cell.report.production import production_section, scrapped_parts
 from cell.sim.parts import Ledger
-from cell.sim.safety_io import disabled_safety_section
+from cell.sim.safety_record import disabled_safety_section
 from cell.timeline import timeline_intervals
 from controllers.cell_controller import CellController
 from controllers.zone import ZoneArbiter

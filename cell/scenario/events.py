@@ -1,7 +1,7 @@
 """Scenario `[[events]]`: things that happen to the cell at a time (operator, e-stop, faults).
 
 Each event has a time, a kind, and the fields its kind uses; the loader checks the kind against
-`EVENT_KINDS` and the fields against `EventSpec`. Handlers live plant-side (cell.sim.safety_io for
+`EVENT_KINDS` and the fields against `EventSpec`. Handlers live plant-side (cell.sim.safety_events for
 safety events, cell.sim.faults for faults) and register the kinds they serve in `EVENT_KINDS`.
 """
 
