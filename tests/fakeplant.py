@@ -10,14 +10,21 @@ closing on the robot, spindle on with the door open, a part dropped, ...) in `vi
 Faults: `r1.stop` holds the running job (its clock stops); `miss_grasps` closes find no part
 (a part askew); `drop(g)` makes gripper g lose its part (air loss: the part is in `dropped`);
 `jammed` stops the belt from moving parts while `cv1.run` is on.
+
+`FakeSafety` fakes the safety devices (light curtain, floor mat, gate, e-stop, reset button, the
+SSM scanner, the drives' power) as plain state a test sets: a person on the mat, a beam broken,
+the gate open, the e-stop pressed, a reset held, an operator distance; it counts the power cuts
+the safety controller commands.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from cell.io_decl import (conveyor_signals, gripper_signals, machine_signals, pallet_signals,
-                          robot_signals)
+from cell.io_decl import (conveyor_signals, drive_power_signals, estop_signals, floor_mat_signals,
+                          gate_signals, gripper_signals, light_curtain_signals, machine_signals,
+                          pallet_signals, reset_button_signals, robot_signals,
+                          safety_scanner_signals)
 from cell.signals import SignalImage
 from controllers.cell_controller import CellConfig
 from controllers.sequences import required_jobs
@@ -311,3 +318,39 @@ def _toward(x: float, target: float, step: float) -> float:
     if x < target:
         return min(target, x + step)
     return max(target, x - step)
+
+
+@dataclass
+class FakeSafety:
+    """The safety devices as signals (see the module docstring); `ssm`: with the scanner."""
+
+    ssm: bool = False
+    curtain_broken: bool = False
+    on_mat: bool = False
+    gate_open: bool = False
+    estop_pressed: bool = False
+    reset_held: bool = False
+    operator_distance_m: float = 1.0e9
+    power_on: bool = True
+    power_cuts: int = 0
+
+    def declare(self, img: SignalImage) -> None:
+        """Declare the safety devices' signals from their declarations (cell.io_decl)."""
+        decls = (light_curtain_signals() + floor_mat_signals() + gate_signals() + estop_signals()
+                 + reset_button_signals() + (safety_scanner_signals() if self.ssm else ())
+                 + drive_power_signals())
+        for sig in decls:
+            img.declare(sig.name, sig.kind, sig.initial, sig.doc)
+
+    def step(self, t: float, img: SignalImage) -> None:
+        """Take the drives' power from the last scan's outputs, write the devices' inputs."""
+        power = bool(img["safety.power_on"])
+        self.power_cuts += self.power_on and not power
+        self.power_on = power
+        img["safety.curtain_clear"] = not self.curtain_broken
+        img["safety.mat_pressed"] = self.on_mat
+        img["safety.gate_closed"] = not self.gate_open
+        img["safety.estop_ok"] = not self.estop_pressed
+        img["safety.reset"] = self.reset_held
+        if self.ssm:
+            img["safety.operator_distance_m"] = self.operator_distance_m
