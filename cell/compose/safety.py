@@ -35,6 +35,7 @@ from cell.sim.blocks.gate import GateIO
 from cell.sim.blocks.light_curtain import LightCurtainIO
 from cell.sim.blocks.safety_scanner import SafetyScannerIO
 from cell.sim.operator_drive import OperatorDrive
+from cell.sim.plant import Plant
 from cell.sim.safety_events import SafetyEvents, safety_events
 from cell.sim.safety_power import DrivePower, PoweredServo
 from cell.sim.safety_record import SafetyRecord
@@ -116,7 +117,7 @@ def safety_config(scenario: Scenario) -> SafetyConfig:
                         auto_reset_delay_s=sf.auto_reset_delay_s or None, ssm=ssm)
 
 
-def safety_io(scenario: Scenario, cmap: CellMap, plant: Any, robot: Any,
+def safety_io(scenario: Scenario, cmap: CellMap, plant: Plant, robot: Any,
               log: Callable[[float, str, str, str], None]) -> SafetyIO:
     """The safety devices' blocks, the operator, the events and the log, put together.
 
