@@ -1,17 +1,22 @@
 """Simulation speed of the cell: real-time factor, where the wall time goes, scaling (the speed specification).
 
-    python bench/run.py [--slice-s 600] [--scenarios ...] [--replay-s 600] [--parts 10 50 200]
-                        [--sweep-s 60] [--sweep-reps 3] [--no-skip] [--json PATH]
+    python bench/run.py [--quick] [--slice-s 600] [--scenarios ...] [--replay-s 600]
+                        [--parts 10 50 200] [--sweep-s 60] [--sweep-reps 3] [--no-skip]
+                        [--runs-only] [--partial PATH] [--json PATH]
+    python bench/run.py --merge A.json B.json ... [--json PATH]
 
-For the default scenario and the double-gripper one, in one process:
-- the real-time factor over a whole 8-hour shift (28,800 s simulated; about 20 and 40 min of
-  wall time here, with a progress bar), or over a slice of `--slice-s` seconds extrapolated to
-  the shift;
+For the default scenario, the double-gripper one and the two-machine cell, in one process:
+- the real-time factor over a whole 8-hour shift (28,800 s simulated; 20-50 min of wall time
+  each here, with a progress bar), or over a slice of `--slice-s` seconds extrapolated to the
+  shift (`--quick`: 120 s slices and small sweeps, a check in a few minutes);
+- the Python cost per PLC scan (wall time of everything but mj_step, over the scans) and the
+  physics cost per simulated second (wall time in mj_step and the coasting, us per s), and
+  Python's share of the wall time;
 - the wall-time split of that run between physics (mj_step), controllers (logic blocks and the
   robot servo), signal exchange (plant inputs/outputs, part accounting, io blocks, contact watch),
   recording and the loop itself;
-- the ratio of the full loop to raw mj_step on the same model with the same state: a second run
-  (replay) copies the state before every physics call into a shadow MjData and times mj_step on
+- the ratio of the full loop to raw mj_step on the same model with the same state (the JSON's
+  `loop_over_raw`, kept for scripts; the table no longer shows it): a second run (replay) copies the state before every physics call into a shadow MjData and times mj_step on
   the copy; the real run then steps the original, so the timed steps start from exactly the loop's
   states and controls; the loop's own time is that run's wall time less the copies and the raw
   steps, over the same simulated slice;
@@ -31,7 +36,10 @@ For the default scenario and the double-gripper one, in one process:
   the scenario's `run.skip_quiescent`; `--no-skip` turns it off for every run to compare); the
   coasting's own cost is counted under physics.
 Prints a rich table, writes bench/results/run.json and the same figures as a picture next to it
-(run.png). Nothing here asserts on wall time.
+(run.png). Whole shifts of several scenarios are best run side by side, one process each
+(`--scenarios NAME --runs-only --json results/shift_NAME.json`; `--partial PATH` writes the
+record so far every simulated 10 minutes, so a run cut short still says how far it got), then
+joined into one table, JSON and picture with `--merge`. Nothing here asserts on wall time.
 """
 
 from __future__ import annotations
@@ -39,10 +47,12 @@ from __future__ import annotations
 import argparse
 import contextlib
 import dataclasses
+import datetime
 import json
 import math
 import os
 import platform
+import sys
 import time
 from pathlib import Path
 from typing import Any, Callable, Iterator
@@ -57,15 +67,24 @@ from layout_fit import try_layouts, verdict
 
 BENCH_DIR = Path(__file__).resolve().parent
 SHIFT_S = 28_800.0                     # an 8-hour shift, s (the speed specification)
-SCENARIOS = ("robot_centred", "robot_centred_double")
+SCENARIOS = ("robot_centred", "robot_centred_double", "robot_centred_2mc")
 SWEEP_ARRIVAL_PERIOD_S = 2.0           # faster than any cycle: the belt queue fills
-TARGET_RTF = 480.0                     # the speed specification: a shift in at most 60 s
+# The speed specification, second round: real-time factor over a whole shift, per cell (the
+# default cell's 100 is a shift in at most 288 s).
+TARGET_RTF_BY_SCENARIO = {"robot_centred": 100.0, "robot_centred_double": 60.0,
+                          "robot_centred_2mc": 50.0}
+TARGET_RTF = TARGET_RTF_BY_SCENARIO["robot_centred"]
+TARGET_PYTHON_SHARE = 1.0 / 3.0        # everything but mj_step, of the wall time (default cell)
 # Scenarios with 1 and 2 machining centres around the robot, the rest as the default cell.
 MACHINE_SCENARIOS = {1: "robot_centred", 2: "robot_centred_2mc"}
 TARGET_OVERHEAD = 0.15                 # the speed specification: loop at most 15 % over raw mj_step
 TARGET_SCALING = 1.9                   # the speed specification: 1 -> 2 workers
 REPLAY_S = 600.0                       # the raw mj_step replay: the README's slice
 PROGRESS_CHUNK_S = 60.0               # simulated seconds between progress updates
+PARTIAL_EVERY_S = 600.0                # simulated seconds between --partial records
+# --quick: slices and sweeps small enough for a check in a few minutes.
+QUICK = {"slice_s": 120.0, "replay_s": 60.0, "parts": [10], "machines": [1], "sweep_s": 20.0,
+         "sweep_runs": 2, "sweep_reps": 1, "layout_s": 10.0}
 LAYOUT_RUN_S = 60.0                    # a 3- or 4-machine layout that builds is run this long
 SKIP = {"off": False}                  # --no-skip: run.skip_quiescent = false in every run
 
@@ -90,8 +109,10 @@ def _progress(label: str, total_s: float) -> Iterator[Callable[[float], None]]:
         yield lambda t: bar.update(task, completed=t)
 
 
-def _run(name: str, sim_s: float, seed: int = 1, **changes: Any) -> dict[str, Any]:
-    """Build and run `name` for sim_s; wall-time split and step statistics."""
+def _run(name: str, sim_s: float, seed: int = 1, partial: Callable[[dict[str, Any]], None] | None = None,
+         **changes: Any) -> dict[str, Any]:
+    """Build and run `name` for sim_s; wall-time split and step statistics. `partial`, when given,
+    gets the record so far every PARTIAL_EVERY_S simulated seconds."""
     sc = _scenario(name, sim_s, seed)
     if changes:
         sc = dataclasses.replace(sc, arrivals=dataclasses.replace(sc.arrivals, **changes))
@@ -114,7 +135,18 @@ def _run(name: str, sim_s: float, seed: int = 1, **changes: Any) -> dict[str, An
             t = min(sim_s, t + PROGRESS_CHUNK_S)
             sim.advance(t)
             advance(sim.t)
+            if partial is not None and t < sim_s - 1e-9 and \
+                    round(t / PROGRESS_CHUNK_S) % round(PARTIAL_EVERY_S / PROGRESS_CHUNK_S) == 0:
+                partial(_record(name, sc, cell, time.perf_counter() - w0,
+                                time.process_time() - c0, build_s, awake, ncon, scans))
     wall, cpu = time.perf_counter() - w0, time.process_time() - c0
+    return _record(name, sc, cell, wall, cpu, build_s, awake, ncon, scans)
+
+
+def _record(name: str, sc: Any, cell: Any, wall: float, cpu: float, build_s: float,
+            awake: list[int], ncon: list[int], scans: list[int]) -> dict[str, Any]:
+    """The figures of a run so far (see `_run`)."""
+    sim = cell.sim
     hooks = sim.wall_hooks_s
     loop = wall - sim.wall_physics_s - sim.wall_io_s - sim.wall_controllers_s - sim.wall_record_s - hooks
     counts = cell.plant.ledger.counts()
@@ -131,6 +163,12 @@ def _run(name: str, sim_s: float, seed: int = 1, **changes: Any) -> dict[str, An
                         "signals": sim.wall_io_s, "recording": sim.wall_record_s, "loop": loop},
             "us_per_step_physics": sim.wall_physics_s / max(sim.steps - (quiet.skipped_steps if quiet else 0), 1) * 1e6,
             "us_per_scan_logic": (wall - hooks - sim.wall_physics_s) / max(scans[0], 1) * 1e6,
+            # The speed specification's two costs: Python (all but mj_step and the coasting) per
+            # PLC scan, physics per simulated second; and Python's share of the wall time.
+            "python_us_per_scan": (wall - hooks - sim.wall_physics_s) / max(scans[0], 1) * 1e6,
+            "physics_us_per_sim_s": sim.wall_physics_s / max(sim.t, 1e-9) * 1e6,
+            "python_share": (wall - hooks - sim.wall_physics_s) / max(wall - hooks, 1e-9),
+            "scans": scans[0],
             "mean_awake_trees": awake[0] / max(scans[0], 1), "ntree": cell.plant.m.ntree,
             "mean_contacts": ncon[0] / max(scans[0], 1), "parts_completed": counts["parts_completed"],
             "parts_released": counts["parts_released"], "pool": len(cell.cmap.part_bodies),
@@ -195,25 +233,31 @@ def _sweep(workers: int, seeds: list[int], sim_s: float) -> float:
 def _table(results: dict[str, Any]) -> None:
     from rich.table import Table
     con = Console(width=150)
-    t = Table(title=f"workcell speed ({results['machine']['cpus']} cpus, slice {results['slice_s']:g} s)")
-    for col in ("scenario", "RTF", "RTF cpu", "shift wall s", "physics", "controllers", "signals",
-                "recording", "loop", "us/step phys", "loop/raw mj_step", "ceiling RTF",
-                "awake trees", "contacts", "skipped"):
+    t = Table(title=f"workcell speed ({results['machine']['cpus']} cpus, "
+                    f"{'whole shift' if not results['extrapolated'] else 'slice'} "
+                    f"{results['slice_s']:g} s, {results.get('date', '')})")
+    for col in ("scenario", "sim s", "RTF", "RTF cpu", "shift wall s", "target", "py us/scan",
+                "phys us/sim s", "py share", "physics", "controllers", "signals", "recording",
+                "loop", "us/step phys", "ceiling RTF", "awake trees", "contacts", "skipped"):
         t.add_column(col, justify="right")
     for r in results["runs"]:
         sp = r["split_s"]
         tot = r["wall_s"]
         pct = {k: f"{100 * v / tot:.0f} %" for k, v in sp.items()}
-        ratio = r.get("loop_over_raw")
-        t.add_row(r["scenario"], f"{r['rtf']:.1f}", f"{r['rtf_cpu']:.1f}", f"{SHIFT_S / r['rtf']:.0f}", pct["physics"],
+        target = TARGET_RTF_BY_SCENARIO.get(r["scenario"])
+        t.add_row(r["scenario"], f"{r['sim_s']:.0f}", f"{r['rtf']:.1f}", f"{r['rtf_cpu']:.1f}",
+                  f"{SHIFT_S / r['rtf']:.0f}", "-" if target is None else f"{target:g}",
+                  f"{r['python_us_per_scan']:.0f}", f"{r['physics_us_per_sim_s']:.0f}",
+                  f"{100 * r['python_share']:.0f} %", pct["physics"],
                   pct["controllers"], pct["signals"], pct["recording"], pct["loop"],
-                  f"{r['us_per_step_physics']:.1f}", f"{ratio:.2f}" if ratio else "-",
-                  _ceiling(r["replay"]),
+                  f"{r['us_per_step_physics']:.1f}", _ceiling(r["replay"]),
                   f"{r['mean_awake_trees']:.1f}/{r['ntree']}", f"{r['mean_contacts']:.1f}",
                   f"{100 * r['skipped_s'] / r['sim_s']:.0f} %" if r["skip_quiescent"] else "off")
     con.print(t)
     for r in results["runs"]:
-        con.print(_verdict(r, results["targets"]["rtf"]))
+        con.print(_verdict(r, TARGET_RTF_BY_SCENARIO.get(r["scenario"], results["targets"]["rtf"])))
+    if not results["parts_sweep"] and not results["machines_sweep"] and "scaling" not in results:
+        return   # --runs-only or a merge: the whole-run table alone
     s = Table(title="cost as the work grows (parts in the system)")
     for col in ("parts (pool)", "released", "RTF", "us/step phys", "us/scan logic", "awake trees", "contacts"):
         s.add_column(col, justify="right")
@@ -233,8 +277,10 @@ def _table(results: dict[str, Any]) -> None:
                   f"{r['mean_awake_trees']:.1f}/{r['ntree']}", f"{r['mean_contacts']:.1f}",
                   f"{100 * r['skipped_s'] / r['sim_s']:.0f} %" if r["skip_quiescent"] else "off")
     con.print(m)
-    con.print(results["machines_note"])
-    sc = results["scaling"]
+    con.print(results.get("machines_note", ""))
+    sc = results.get("scaling")
+    if not sc or not sc["speedups"]:
+        return
     each = ", ".join(f"{a:.1f}/{b:.1f} s" for a, b in zip(sc["wall_1_s"], sc["wall_2_s"]))
     con.print(f"sweep of {sc['runs']} runs x {sc['sim_s']:g} s, 1/2 workers: {each}: median "
               f"{sc['speedup']:.2f}x (of {', '.join(f'{r:.2f}' for r in sc['speedups'])}; load "
@@ -279,13 +325,16 @@ def _picture(results: dict[str, Any], path: Path) -> None:
         ax.bar(names, vals, bottom=bottom, color=colour, label=key)
         bottom = [b + v for b, v in zip(bottom, vals)]
     # Raw mj_step for the same work: the bar over the loop/raw ratio timed on the same steps.
-    raw = [top / r["loop_over_raw"] for r, top in zip(runs, bottom)]
+    raw = [top / r["loop_over_raw"] if r.get("loop_over_raw") else top for r, top in zip(runs, bottom)]
     ax.scatter(names, raw, marker="_", s=900, color="black", zorder=3,
                label="raw mj_step, same steps")
     for x, (r, top) in enumerate(zip(runs, bottom)):
         ax.annotate(f"RTF {r['rtf']:.0f}", (x, top), ha="center", va="bottom")
-    target = 60.0 / results["targets"]["rtf"]
-    ax.axhline(target, color="tab:purple", ls="--", lw=1, label=f"target (RTF {results['targets']['rtf']:g})")
+    for x, r in enumerate(runs):   # each cell's target real-time factor
+        target = TARGET_RTF_BY_SCENARIO.get(r["scenario"])
+        if target is not None:
+            ax.plot([x - 0.4, x + 0.4], [60.0 / target] * 2, color="tab:purple", ls="--", lw=1,
+                    label="target" if x == 0 else None)
     ax.set_ylabel("wall s per simulated minute")
     ax.set_title(f"where the time goes ({'shift' if not results['extrapolated'] else 'slice'} of "
                  f"{results['slice_s']:g} s)")
@@ -325,6 +374,41 @@ def _cost_panel(ax: Any, rows: list[dict[str, Any]], key: str, xlabel: str, titl
     ax.set_title(title)
 
 
+def _machine() -> dict[str, Any]:
+    """The machine the figures were measured on."""
+    cpu = ""
+    with contextlib.suppress(OSError):
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    return {"cpus": os.cpu_count(), "cpu": cpu, "python": platform.python_version(),
+            "mujoco": mujoco.__version__, "platform": platform.platform()}
+
+
+def _write(results: dict[str, Any], path: Path) -> None:
+    """The table on stdout, the JSON at `path` and the picture next to it."""
+    _table(results)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(results, indent=2))
+    _picture(results, path.with_suffix(".png"))
+
+
+def merge(paths: list[Path], out: Path) -> dict[str, Any]:
+    """Join the runs of several result files (one scenario each, run side by side) into one."""
+    parts = [json.loads(Path(p).read_text()) for p in paths]
+    first = parts[0]
+    results = {**first, "runs": [r for res in parts for r in res["runs"]],
+               "merged_from": [str(p) for p in paths],
+               "slice_s": max(res["slice_s"] for res in parts),
+               "extrapolated": any(res["extrapolated"] for res in parts),
+               "date": ", ".join(sorted({res.get("date", "") for res in parts}))}
+    for key in ("parts_sweep", "machines_sweep"):
+        results[key] = [r for res in parts for r in res.get(key, [])]
+    _write(results, out)
+    return results
+
+
 def main(argv: list[str] | None = None) -> dict[str, Any]:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--slice-s", type=float, default=None,
@@ -332,6 +416,9 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
                          "(default: the whole 8-hour shift)")
     ap.add_argument("--shift", action="store_true", help="simulate the whole 8-hour shift "
                     "(the default; overrides --slice-s)")
+    ap.add_argument("--quick", action="store_true",
+                    help="a check in a few minutes: " + ", ".join(f"--{k.replace('_', '-')} {v}"
+                                                            for k, v in QUICK.items()))
     ap.add_argument("--scenarios", nargs="*", default=list(SCENARIOS))
     ap.add_argument("--replay-s", type=float, default=REPLAY_S,
                     help=f"slice of the raw mj_step replay (default {REPLAY_S:g} s, or the slice "
@@ -346,19 +433,42 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
                     help="simulated seconds to run a 3- or 4-machine layout that builds "
                          f"(default {LAYOUT_RUN_S:g})")
     ap.add_argument("--no-skip", action="store_true", help="run.skip_quiescent = false everywhere")
+    ap.add_argument("--runs-only", action="store_true",
+                    help="only the scenarios' runs (no parts, machines, layouts or sweep)")
+    ap.add_argument("--partial", type=Path, default=None,
+                    help="write the run so far here every simulated 10 minutes")
+    ap.add_argument("--merge", type=Path, nargs="+", default=None,
+                    help="join these result files into one table, JSON and picture")
     ap.add_argument("--json", type=Path, default=BENCH_DIR / "results" / "run.json")
     args = ap.parse_args(argv)
+    if args.merge:
+        return merge(args.merge, args.json)
+    if args.quick:
+        for key, value in QUICK.items():
+            if key != "slice_s" or args.slice_s is None:
+                setattr(args, key, value)
     SKIP["off"] = args.no_skip
-    whole = args.shift or args.slice_s is None
+    whole = (args.shift or args.slice_s is None) and not args.quick
     slice_s = SHIFT_S if whole else args.slice_s
     results: dict[str, Any] = {
-        "machine": {"cpus": os.cpu_count(), "python": platform.python_version(),
-                    "mujoco": mujoco.__version__, "platform": platform.platform()},
+        "machine": _machine(),
+        "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+        "command": "python bench/run.py " + " ".join(argv if argv is not None else sys.argv[1:]),
         "slice_s": slice_s, "extrapolated": not whole, "skip_quiescent": not args.no_skip,
-        "targets": {"rtf": TARGET_RTF, "loop_overhead": TARGET_OVERHEAD, "scaling": TARGET_SCALING},
+        "targets": {"rtf": TARGET_RTF, "rtf_by_scenario": dict(TARGET_RTF_BY_SCENARIO),
+                    "python_share": TARGET_PYTHON_SHARE, "loop_overhead": TARGET_OVERHEAD,
+                    "scaling": TARGET_SCALING},
         "runs": [], "parts_sweep": [], "machines_sweep": []}
+
+    def partial(record: dict[str, Any]) -> None:
+        args.partial.parent.mkdir(parents=True, exist_ok=True)
+        tmp = args.partial.with_suffix(".tmp")   # whole or not at all, for a reader meanwhile
+        tmp.write_text(json.dumps({**results, "runs": results["runs"] + [record],
+                                   "partial": True}, indent=2))
+        tmp.replace(args.partial)
+
     for name in args.scenarios:
-        r = _run(name, slice_s)
+        r = _run(name, slice_s, partial=partial if args.partial is not None else None)
         rep = _replay(name, min(args.replay_s, slice_s))
         r["replay"] = rep
         # Full loop (physics, controllers, signals) against raw mj_step over the same steps
@@ -366,6 +476,9 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
         r["loop_over_raw"] = rep["loop_over_raw"]
         r["shift_wall_s"] = SHIFT_S / r["rtf"]
         results["runs"].append(r)
+    if args.runs_only:
+        _write(results, args.json)
+        return results
     for n in args.parts:
         r = _run("robot_centred", min(args.sweep_s * 2, slice_s), max_queue=n,
                  kind="periodic", period_s=SWEEP_ARRIVAL_PERIOD_S)
@@ -399,11 +512,9 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     results["scaling"] = {"runs": len(seeds), "sim_s": args.sweep_s,
                           "wall_1_s": [w1 for w1, _ in pairs], "wall_2_s": [w2 for _, w2 in pairs],
                           "speedups": [w1 / w2 for w1, w2 in pairs],
-                          "speedup": ratios[len(ratios) // 2], "loadavg": load_avg}
-    _table(results)
-    args.json.parent.mkdir(parents=True, exist_ok=True)
-    args.json.write_text(json.dumps(results, indent=2))
-    _picture(results, args.json.with_suffix(".png"))
+                          "speedup": ratios[len(ratios) // 2] if ratios else None,
+                          "loadavg": load_avg}
+    _write(results, args.json)
     return results
 
 

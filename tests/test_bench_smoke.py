@@ -30,9 +30,16 @@ def test_bench_writes_every_figure(tmp_path: Path) -> None:
                    "--sweep-runs", "2", "--sweep-reps", "1", "--machines", "1", "2",
                    "--layout-s", "0.5", "--json", str(out)])
     res = json.loads(out.read_text())
-    assert [r["scenario"] for r in res["runs"]] == ["robot_centred", "robot_centred_double"]
+    assert [r["scenario"] for r in res["runs"]] == ["robot_centred", "robot_centred_double",
+                                                   "robot_centred_2mc"]
     for r in res["runs"]:
         assert r["sim_s"] >= 1.0 - 1e-9 and r["steps"] > 0
+        # Python per scan and physics per simulated second, from the split and the scan count.
+        python_s = r["wall_s"] - r["split_s"]["physics"]
+        assert r["python_us_per_scan"] == pytest.approx(python_s / r["scans"] * 1e6)
+        assert r["physics_us_per_sim_s"] == pytest.approx(r["split_s"]["physics"] / r["sim_s"] * 1e6)
+        assert r["python_share"] == pytest.approx(python_s / r["wall_s"])
+        assert r["scans"] == round(r["sim_s"] / r["scan_s"])
         assert set(r["split_s"]) == {"physics", "controllers", "signals", "recording", "loop"}
         assert r["replay"]["last_state_identical"] is True
         # The loop's time over the raw steps' (both wall times, so no bound on the value here:
@@ -71,3 +78,21 @@ def test_largest_step_divides_scan_and_path_period() -> None:
     assert largest(0.010, 0.010) == pytest.approx(0.010)
     assert largest(0.012, 0.008) == pytest.approx(0.004)
     assert largest(0.010, 1 / 300) == pytest.approx(1e-6)   # no common step but the microsecond
+
+
+def test_runs_side_by_side_merge_into_one_table(tmp_path: Path) -> None:
+    bench = _bench()
+    files = []
+    for name in ("robot_centred", "robot_centred_2mc"):
+        out = tmp_path / f"shift_{name}.json"
+        bench.main(["--slice-s", "1.0", "--replay-s", "0.5", "--scenarios", name, "--runs-only",
+                    "--json", str(out)])
+        files.append(out)
+    merged = tmp_path / "run.json"
+    bench.main(["--merge", *map(str, files), "--json", str(merged)])
+    res = json.loads(merged.read_text())
+    assert [r["scenario"] for r in res["runs"]] == ["robot_centred", "robot_centred_2mc"]
+    assert res["runs"][1] == json.loads(files[1].read_text())["runs"][0]
+    assert res["targets"]["rtf_by_scenario"]["robot_centred"] == 100.0
+    assert res["date"].endswith("UTC") and res["machine"]["cpus"] >= 1
+    assert merged.with_suffix(".png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
