@@ -174,4 +174,9 @@ class MotionPlanner:
         if traj.duration <= 0.0:
             return 0.0
         _, q, qd, _ = traj.sample(self.path_rate_hz)
-        return float(max(np.max(self.tcp_speeds(qk, qdk)) for qk, qdk in zip(q, qd)))
+        # `tcp_speeds` at every sample at once: v + w x r with the same products.
+        T, J = self.flange_robot.fk_jacobian_many(q)
+        v = (J[:, :3] @ qd[:, :, None])[:, None, :, 0]            # (m, 1, 3)
+        w = (J[:, 3:] @ qd[:, :, None])[:, None, :, 0]
+        r = self._tcp_offsets @ np.swapaxes(T[:, :3, :3], 1, 2)    # (m, 1 + tools, 3), world
+        return float(np.max(np.linalg.norm(v + np.cross(w, r), axis=2)))

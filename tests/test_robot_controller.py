@@ -300,3 +300,16 @@ def test_plan_sequence_chains_the_jobs() -> None:
     assert times[2] == pytest.approx(times[0])  # home returns to the same start
     q_after_pick = rc.planner.plan_job(JOBS["pick"], HOME)[-1].trajectory.q_end
     assert times[1] == pytest.approx(joint_move_duration(q_after_pick, HOME, ARM.vmax, ARM.amax))
+
+
+@pytest.mark.parametrize("job", ["pick", "home"])
+def test_peak_tcp_speed_is_the_highest_of_tcp_speeds_at_the_samples(job: str) -> None:
+    """The planner's peak (all samples at once) is max over the samples of `tcp_speeds` (one
+    Jacobian per sample, v + w x r for the flange and every TCP)."""
+    rc = _controller()
+    start = HOME if job == "pick" else rc.planner.plan_job(JOBS["pick"], HOME)[-1].trajectory.q_end
+    for planned in rc.planner.plan_job(JOBS[job], start):
+        _, q, qd, _ = planned.trajectory.sample(rc.planner.path_rate_hz)
+        each = max(float(np.max(rc.planner.tcp_speeds(qk, qdk))) for qk, qdk in zip(q, qd))
+        assert planned.peak_tcp_speed_mps == pytest.approx(each, rel=1e-12, abs=1e-15)
+        assert planned.peak_tcp_speed_mps > 0.0

@@ -152,3 +152,25 @@ def test_bad_arguments(kwargs: dict, match: str) -> None:
     args.update(kwargs)
     with pytest.raises(TrajectoryError, match=match):
         linear_move(**args)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_vectorised_path_ik_gives_the_point_by_point_move(seed: int, monkeypatch) -> None:
+    """The straight line planned with the vectorised path IK and rates is the one planned point
+    by point (the per-point IK nearest the previous point, one Jacobian solve per point)."""
+    import cell.trajectory.linear as linear
+
+    robot = arm6_robot()
+    rng = np.random.default_rng(seed)
+    q0 = np.array([0.2, -0.5, 0.6, 0.1, 0.7, -0.2]) + rng.normal(0.0, 0.1, 6)
+    goal = robot.fk(q0 + rng.normal(0.0, 0.2, 6))
+    fast = linear_move(robot, q0, goal, 0.5, 2.0, rate_hz=250.0)
+    with monkeypatch.context() as mp:
+        mp.setattr(linear, "_path_ik", lambda *args: None)
+        slow = linear_move(robot, q0, goal, 0.5, 2.0, rate_hz=250.0)
+    assert fast.duration == slow.duration
+    _, qa, qda, _ = fast.sample(250.0)
+    _, qb, qdb, _ = slow.sample(250.0)
+    assert np.max(np.abs(qa - qb)) < 1e-13 and np.max(np.abs(qda - qdb)) < 1e-12
+    assert fast.info["min_singularity_measure"] == pytest.approx(
+        slow.info["min_singularity_measure"], rel=1e-12)

@@ -274,6 +274,23 @@ class DHRobot:
             J[3:, self._prismatic] = 0.0
         return T, J
 
+    def fk_jacobian_many(self, qs: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """(world_T_tool (m, 4, 4), J (m, 6, n)) for each row of qs (m, n): `fk_jacobian`
+        vectorised over the rows, with the same products (for path points and samples)."""
+        frames = self.fk_all_many(qs)
+        T = frames[:, -1] @ self.tool
+        z = frames[:, :-1, :3, 2]                       # (m, n, 3)
+        r = T[:, None, :3, 3] - frames[:, :-1, :3, 3]
+        J = np.empty((frames.shape[0], 6, self.n))
+        J[:, 0] = z[..., 1] * r[..., 2] - z[..., 2] * r[..., 1]
+        J[:, 1] = z[..., 2] * r[..., 0] - z[..., 0] * r[..., 2]
+        J[:, 2] = z[..., 0] * r[..., 1] - z[..., 1] * r[..., 0]
+        J[:, 3:] = np.swapaxes(z, 1, 2)
+        if self._any_prismatic:
+            J[:, :3, self._prismatic] = J[:, 3:, self._prismatic]
+            J[:, 3:, self._prismatic] = 0.0
+        return T, J
+
     def jacobian(self, q: ArrayLike) -> NDArray[np.float64]:
         """Geometric Jacobian (6, n) in the world frame at the tool point, rows [v; w].
 

@@ -14,11 +14,14 @@ change between points, which only happens through one) raises SingularityError; 
 
 from __future__ import annotations
 
+from typing import Callable
+
 import numpy as np
 
 from cell.errors import SingularityError, TrajectoryError, UnreachableError
 from cell.kinematics.dh import SINGULAR_THRESHOLD, DHRobot
 from cell.kinematics.ik_pieper import NoClosedFormError
+from cell.kinematics.ik_pieper_path import ik_pieper_path
 from cell.kinematics.transforms import pose_error, rotation_exp, rotation_log
 from cell.trajectory.base import PATH_RATE_DEFAULT_HZ, as_joint_vector, as_positive, validate_rate
 from cell.trajectory.joint_trajectory import JointTrajectory
@@ -61,6 +64,46 @@ def _ik_near(robot: DHRobot, T: np.ndarray, q_near: np.ndarray, where: str) -> n
     if not sols:
         raise UnreachableError(f"straight-line move: {where} is outside the joint limits")
     return np.asarray(sols[0], dtype=float)
+
+
+def _path_ik(robot: DHRobot, poses: np.ndarray, q_start: np.ndarray) -> np.ndarray | None:
+    """Joints at every pose by the vectorised closed form (cell.kinematics.ik_pieper_path), or
+    None where it does not apply: a chain without Pieper's closed form, or a point the per-point
+    solver must decide (out of reach, a singular wrist, joint limits)."""
+    if robot.n != 6 or any(lk.prismatic for lk in robot.links):
+        return None
+    try:
+        return ik_pieper_path(robot, poses, q_start)
+    except NoClosedFormError:
+        return None
+
+
+def _path_rates(robot: DHRobot, q: np.ndarray, xdot_unit: np.ndarray, sigma_dot: np.ndarray,
+                singular_threshold: float, where: Callable[[int], str]) -> tuple[np.ndarray, float]:
+    """Joint rates qd = J^-1 [v; w] at every path point of a 6R chain and the smallest
+    singularity measure, all points at once: the same checks, in the same order, as the
+    point-by-point loop of `linear_move` (a branch flip, then the singularity, per point), so
+    the first point that fails raises that loop's error; `where(k)` describes point k."""
+    J = robot.fk_jacobian_many(q)[1]
+    scaled = J.copy()
+    scaled[:, :3] /= robot.length_scale
+    measure = np.linalg.svd(scaled, compute_uv=False)[:, -1]
+    jump = np.concatenate([[0.0], np.max(np.abs(np.diff(q, axis=0)), axis=1)])
+    bad = np.flatnonzero((jump > _BRANCH_JUMP_RAD) | (measure < singular_threshold))
+    if bad.size:
+        k = int(bad[0])
+        if jump[k] > _BRANCH_JUMP_RAD:
+            raise SingularityError(
+                f"straight-line move: the arm configuration flips by {jump[k]:.3f} rad at "
+                f"{where(k)}; the line passes through a singularity")
+        raise SingularityError(
+            f"straight-line move passes too close to a singularity at {where(k)}: measure "
+            f"{measure[k]:.2e} < {singular_threshold:.1e}; add a via point or use a joint move")
+    try:
+        qd = np.linalg.solve(J, (xdot_unit[None, :] * sigma_dot[:, None])[:, :, None])[:, :, 0]
+    except np.linalg.LinAlgError as exc:
+        raise SingularityError("straight-line move: singular Jacobian on the path") from exc
+    return qd, float(np.min(measure))
 
 
 def linear_move(robot: DHRobot, q0: object, world_T_goal: object, tcp_speed_mps: float,
@@ -110,11 +153,20 @@ def linear_move(robot: DHRobot, q0: object, world_T_goal: object, tcp_speed_mps:
     qd = np.empty((m, robot.n))
     q[0] = q_start
     xdot_unit = np.concatenate([dp, R0 @ w])  # [v; w] per unit sigma_dot, world frame
-    T = np.eye(4)
-    min_measure = np.inf
+    poses = np.repeat(np.eye(4)[None], m, axis=0)
     for k in range(m):
-        T[:3, 3] = p0 + sigma[k] * dp
-        T[:3, :3] = R0 @ rotation_exp(sigma[k] * w)
+        poses[k, :3, 3] = p0 + sigma[k] * dp
+        poses[k, :3, :3] = R0 @ rotation_exp(sigma[k] * w)
+    # Every path point's IK in one vectorised pass where the closed form allows it (the same
+    # nearest branches as point by point, to rounding); else (None) point by point below.
+    q_path = _path_ik(robot, poses, q_start)
+    min_measure = np.inf
+    if q_path is not None:
+        q = q_path
+        qd, min_measure = _path_rates(robot, q, xdot_unit, sigma_dot, singular_threshold,
+                                      lambda k: _describe_point(sigma[k], times[k], poses[k]))
+    for k in range(m if q_path is None else 0):
+        T = poses[k]
         where = _describe_point(sigma[k], times[k], T)
         if k > 0:
             q[k] = _ik_near(robot, T.copy(), q[k - 1], where)
