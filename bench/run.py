@@ -137,10 +137,24 @@ def _run(name: str, sim_s: float, seed: int = 1, partial: Callable[[dict[str, An
             advance(sim.t)
             if partial is not None and t < sim_s - 1e-9 and \
                     round(t / PROGRESS_CHUNK_S) % round(PARTIAL_EVERY_S / PROGRESS_CHUNK_S) == 0:
-                partial(_record(name, sc, cell, time.perf_counter() - w0,
-                                time.process_time() - c0, build_s, awake, ncon, scans))
+                partial(_cpu_figures(_record(name, sc, cell, time.perf_counter() - w0,
+                                             time.process_time() - c0, build_s, awake, ncon,
+                                             scans)))
     wall, cpu = time.perf_counter() - w0, time.process_time() - c0
-    return _record(name, sc, cell, wall, cpu, build_s, awake, ncon, scans)
+    return _cpu_figures(_record(name, sc, cell, wall, cpu, build_s, awake, ncon, scans))
+
+
+def _cpu_figures(r: dict[str, Any]) -> dict[str, Any]:
+    """The Python and physics costs in CPU time: the wall-time split scaled by the run's CPU over
+    its wall time. The loop's clocks are wall clocks; on a machine shared with other work the
+    process waits for a core, which lengthens physics and Python alike, so the split's shares
+    hold while its seconds do not (added to a record that lacks them, e.g. an older file)."""
+    if "python_us_per_scan_cpu" not in r:
+        busy = min(1.0, r["cpu_s"] / max(r["wall_s"], 1e-9))
+        r["cpu_over_wall"] = busy
+        r["python_us_per_scan_cpu"] = r["python_us_per_scan"] * busy
+        r["physics_us_per_sim_s_cpu"] = r["physics_us_per_sim_s"] * busy
+    return r
 
 
 def _record(name: str, sc: Any, cell: Any, wall: float, cpu: float, build_s: float,
@@ -236,8 +250,8 @@ def _table(results: dict[str, Any]) -> None:
     t = Table(title=f"workcell speed ({results['machine']['cpus']} cpus, "
                     f"{'whole shift' if not results['extrapolated'] else 'slice'} "
                     f"{results['slice_s']:g} s, {results.get('date', '')})")
-    for col in ("scenario", "sim s", "RTF", "RTF cpu", "shift wall s", "target", "py us/scan",
-                "phys us/sim s", "py share", "physics", "controllers", "signals", "recording",
+    for col in ("scenario", "sim s", "RTF", "RTF cpu", "shift wall s", "target", "py us/scan cpu",
+                "phys us/sim s cpu", "py share", "physics", "controllers", "signals", "recording",
                 "loop", "us/step phys", "ceiling RTF", "awake trees", "contacts", "skipped"):
         t.add_column(col, justify="right")
     for r in results["runs"]:
@@ -247,7 +261,7 @@ def _table(results: dict[str, Any]) -> None:
         target = TARGET_RTF_BY_SCENARIO.get(r["scenario"])
         t.add_row(r["scenario"], f"{r['sim_s']:.0f}", f"{r['rtf']:.1f}", f"{r['rtf_cpu']:.1f}",
                   f"{SHIFT_S / r['rtf']:.0f}", "-" if target is None else f"{target:g}",
-                  f"{r['python_us_per_scan']:.0f}", f"{r['physics_us_per_sim_s']:.0f}",
+                  f"{r['python_us_per_scan_cpu']:.0f}", f"{r['physics_us_per_sim_s_cpu']:.0f}",
                   f"{100 * r['python_share']:.0f} %", pct["physics"],
                   pct["controllers"], pct["signals"], pct["recording"], pct["loop"],
                   f"{r['us_per_step_physics']:.1f}", _ceiling(r["replay"]),
@@ -398,7 +412,7 @@ def merge(paths: list[Path], out: Path) -> dict[str, Any]:
     """Join the runs of several result files (one scenario each, run side by side) into one."""
     parts = [json.loads(Path(p).read_text()) for p in paths]
     first = parts[0]
-    results = {**first, "runs": [r for res in parts for r in res["runs"]],
+    results = {**first, "runs": [_cpu_figures(r) for res in parts for r in res["runs"]],
                "merged_from": [str(p) for p in paths],
                "slice_s": max(res["slice_s"] for res in parts),
                "extrapolated": any(res["extrapolated"] for res in parts),

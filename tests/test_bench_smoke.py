@@ -40,6 +40,9 @@ def test_bench_writes_every_figure(tmp_path: Path) -> None:
         assert r["physics_us_per_sim_s"] == pytest.approx(r["split_s"]["physics"] / r["sim_s"] * 1e6)
         assert r["python_share"] == pytest.approx(python_s / r["wall_s"])
         assert r["scans"] == round(r["sim_s"] / r["scan_s"])
+        busy = min(1.0, r["cpu_s"] / r["wall_s"])   # the same split in CPU time
+        assert r["python_us_per_scan_cpu"] == pytest.approx(r["python_us_per_scan"] * busy)
+        assert r["physics_us_per_sim_s_cpu"] == pytest.approx(r["physics_us_per_sim_s"] * busy)
         assert set(r["split_s"]) == {"physics", "controllers", "signals", "recording", "loop"}
         assert r["replay"]["last_state_identical"] is True
         # The loop's time over the raw steps' (both wall times, so no bound on the value here:
