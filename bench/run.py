@@ -246,7 +246,7 @@ def _sweep(workers: int, seeds: list[int], sim_s: float) -> float:
 
 def _table(results: dict[str, Any]) -> None:
     from rich.table import Table
-    con = Console(width=150)
+    con = Console(width=220)
     t = Table(title=f"workcell speed ({results['machine']['cpus']} cpus, "
                     f"{'whole shift' if not results['extrapolated'] else 'slice'} "
                     f"{results['slice_s']:g} s, {results.get('date', '')})")
@@ -259,12 +259,12 @@ def _table(results: dict[str, Any]) -> None:
         tot = r["wall_s"]
         pct = {k: f"{100 * v / tot:.0f} %" for k, v in sp.items()}
         target = TARGET_RTF_BY_SCENARIO.get(r["scenario"])
-        t.add_row(r["scenario"], f"{r['sim_s']:.0f}", f"{r['rtf']:.1f}", f"{r['rtf_cpu']:.1f}",
+        t.add_row(r["scenario"] + (" (cut short)" if r.get("partial") else ""), f"{r['sim_s']:.0f}", f"{r['rtf']:.1f}", f"{r['rtf_cpu']:.1f}",
                   f"{SHIFT_S / r['rtf']:.0f}", "-" if target is None else f"{target:g}",
                   f"{r['python_us_per_scan_cpu']:.0f}", f"{r['physics_us_per_sim_s_cpu']:.0f}",
                   f"{100 * r['python_share']:.0f} %", pct["physics"],
                   pct["controllers"], pct["signals"], pct["recording"], pct["loop"],
-                  f"{r['us_per_step_physics']:.1f}", _ceiling(r["replay"]),
+                  f"{r['us_per_step_physics']:.1f}", _ceiling(r.get("replay", {})),
                   f"{r['mean_awake_trees']:.1f}/{r['ntree']}", f"{r['mean_contacts']:.1f}",
                   f"{100 * r['skipped_s'] / r['sim_s']:.0f} %" if r["skip_quiescent"] else "off")
     con.print(t)
@@ -308,8 +308,10 @@ def _ceiling(rep: dict[str, Any]) -> str:
 
 def _verdict(r: dict[str, Any], target: float) -> str:
     """Whether the target real-time factor is within reach of the physics alone."""
-    rep = r["replay"]
+    rep = r.get("replay", {})
     a, b = rep.get("physics_ceiling_rtf"), rep.get("physics_floor_ceiling_rtf")
+    if not rep:
+        return f"{r['scenario']}: cut short before the raw mj_step replay"
     if a is None or b is None:
         return f"{r['scenario']}: no physics step taken in the replay"
     return (f"{r['scenario']}: raw mj_step alone, the loop at no cost: RTF {a:.0f} over the "
@@ -412,7 +414,10 @@ def merge(paths: list[Path], out: Path) -> dict[str, Any]:
     """Join the runs of several result files (one scenario each, run side by side) into one."""
     parts = [json.loads(Path(p).read_text()) for p in paths]
     first = parts[0]
-    results = {**first, "runs": [_cpu_figures(r) for res in parts for r in res["runs"]],
+    # A --partial file's last run was cut short: it says so (and how far it got, `sim_s`).
+    runs = [{**_cpu_figures(r), "partial": bool(res.get("partial")) and i == len(res["runs"]) - 1}
+            for res in parts for i, r in enumerate(res["runs"])]
+    results = {**first, "runs": runs,
                "merged_from": [str(p) for p in paths],
                "slice_s": max(res["slice_s"] for res in parts),
                "extrapolated": any(res["extrapolated"] for res in parts),

@@ -95,7 +95,9 @@ def test_runs_side_by_side_merge_into_one_table(tmp_path: Path) -> None:
     bench.main(["--merge", *map(str, files), "--json", str(merged)])
     res = json.loads(merged.read_text())
     assert [r["scenario"] for r in res["runs"]] == ["robot_centred", "robot_centred_2mc"]
-    assert res["runs"][1] == json.loads(files[1].read_text())["runs"][0]
+    assert {**res["runs"][1], "partial": None} == {**json.loads(files[1].read_text())["runs"][0],
+                                                   "partial": None}
+    assert not any(r["partial"] for r in res["runs"])
     assert res["targets"]["rtf_by_scenario"]["robot_centred"] == 100.0
     assert res["date"].endswith("UTC") and res["machine"]["cpus"] >= 1
     assert merged.with_suffix(".png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
