@@ -64,9 +64,9 @@ from cell.runner import build_cell, scenario_with
 from cell.scenario import load
 from cell.sweep import sweep
 from layout_fit import try_layouts, verdict
+from run_figures import SHIFT_S, picture, table
 
 BENCH_DIR = Path(__file__).resolve().parent
-SHIFT_S = 28_800.0                     # an 8-hour shift, s (the speed specification)
 SCENARIOS = ("robot_centred", "robot_centred_double", "robot_centred_2mc")
 SWEEP_ARRIVAL_PERIOD_S = 2.0           # faster than any cycle: the belt queue fills
 # The speed specification, second round: real-time factor over a whole shift, per cell (the
@@ -244,152 +244,6 @@ def _sweep(workers: int, seeds: list[int], sim_s: float) -> float:
     return time.perf_counter() - w
 
 
-def _table(results: dict[str, Any]) -> None:
-    from rich.table import Table
-    con = Console(width=220)
-    t = Table(title=f"workcell speed ({results['machine']['cpus']} cpus, "
-                    f"{'whole shift' if not results['extrapolated'] else 'slice'} "
-                    f"{results['slice_s']:g} s, {results.get('date', '')})")
-    for col in ("scenario", "sim s", "RTF", "RTF cpu", "shift wall s", "target", "py us/scan cpu",
-                "phys us/sim s cpu", "py share", "physics", "controllers", "signals", "recording",
-                "loop", "us/step phys", "ceiling RTF", "awake trees", "contacts", "skipped"):
-        t.add_column(col, justify="right")
-    for r in results["runs"]:
-        sp = r["split_s"]
-        tot = r["wall_s"]
-        pct = {k: f"{100 * v / tot:.0f} %" for k, v in sp.items()}
-        target = TARGET_RTF_BY_SCENARIO.get(r["scenario"])
-        t.add_row(r["scenario"] + (" (cut short)" if r.get("partial") else ""), f"{r['sim_s']:.0f}", f"{r['rtf']:.1f}", f"{r['rtf_cpu']:.1f}",
-                  f"{SHIFT_S / r['rtf']:.0f}", "-" if target is None else f"{target:g}",
-                  f"{r['python_us_per_scan_cpu']:.0f}", f"{r['physics_us_per_sim_s_cpu']:.0f}",
-                  f"{100 * r['python_share']:.0f} %", pct["physics"],
-                  pct["controllers"], pct["signals"], pct["recording"], pct["loop"],
-                  f"{r['us_per_step_physics']:.1f}", _ceiling(r.get("replay", {})),
-                  f"{r['mean_awake_trees']:.1f}/{r['ntree']}", f"{r['mean_contacts']:.1f}",
-                  f"{100 * r['skipped_s'] / r['sim_s']:.0f} %" if r["skip_quiescent"] else "off")
-    con.print(t)
-    for r in results["runs"]:
-        con.print(_verdict(r, TARGET_RTF_BY_SCENARIO.get(r["scenario"], results["targets"]["rtf"])))
-    if not results["parts_sweep"] and not results["machines_sweep"] and "scaling" not in results:
-        return   # --runs-only or a merge: the whole-run table alone
-    s = Table(title="cost as the work grows (parts in the system)")
-    for col in ("parts (pool)", "released", "RTF", "us/step phys", "us/scan logic", "awake trees", "contacts"):
-        s.add_column(col, justify="right")
-    for r in results["parts_sweep"]:
-        s.add_row(f"{r['parts']} ({r['pool']})", str(r["parts_released"]), f"{r['rtf']:.1f}",
-                  f"{r['us_per_step_physics']:.1f}", f"{r['us_per_scan_logic']:.0f}",
-                  f"{r['mean_awake_trees']:.1f}/{r['ntree']}", f"{r['mean_contacts']:.1f}")
-    con.print(s)
-    m = Table(title="cost as the work grows (machines served by the robot)")
-    for col in ("machines", "parts done", "parts/h", "RTF", "us/step phys", "us/scan logic",
-                "awake trees", "contacts", "skipped"):
-        m.add_column(col, justify="right")
-    for r in results["machines_sweep"]:
-        m.add_row(str(r["machines"]), str(r["parts_completed"]),
-                  f"{3600.0 * r['parts_completed'] / r['sim_s']:.0f}", f"{r['rtf']:.1f}",
-                  f"{r['us_per_step_physics']:.1f}", f"{r['us_per_scan_logic']:.0f}",
-                  f"{r['mean_awake_trees']:.1f}/{r['ntree']}", f"{r['mean_contacts']:.1f}",
-                  f"{100 * r['skipped_s'] / r['sim_s']:.0f} %" if r["skip_quiescent"] else "off")
-    con.print(m)
-    con.print(results.get("machines_note", ""))
-    sc = results.get("scaling")
-    if not sc or not sc["speedups"]:
-        return
-    each = ", ".join(f"{a:.1f}/{b:.1f} s" for a, b in zip(sc["wall_1_s"], sc["wall_2_s"]))
-    con.print(f"sweep of {sc['runs']} runs x {sc['sim_s']:g} s, 1/2 workers: {each}: median "
-              f"{sc['speedup']:.2f}x (of {', '.join(f'{r:.2f}' for r in sc['speedups'])}; load "
-              f"average at start {sc['loadavg']:.2f})")
-
-
-def _ceiling(rep: dict[str, Any]) -> str:
-    a, b = rep.get("physics_ceiling_rtf"), rep.get("physics_floor_ceiling_rtf")
-    return "-" if a is None else f"{a:.0f}" + ("" if b is None else f" ({b:.0f})")
-
-
-def _verdict(r: dict[str, Any], target: float) -> str:
-    """Whether the target real-time factor is within reach of the physics alone."""
-    rep = r.get("replay", {})
-    a, b = rep.get("physics_ceiling_rtf"), rep.get("physics_floor_ceiling_rtf")
-    if not rep:
-        return f"{r['scenario']}: cut short before the raw mj_step replay"
-    if a is None or b is None:
-        return f"{r['scenario']}: no physics step taken in the replay"
-    return (f"{r['scenario']}: raw mj_step alone, the loop at no cost: RTF {a:.0f} over the "
-            f"replay's {rep['sim_s']:g} s ({rep['raw_us_per_step']:.0f} us per step taken, "
-            f"{rep['stepped']} steps); RTF {b:.0f} if every step cost the cheapest 5 % "
-            f"({rep['raw_us_per_step_p05']:.0f} us). Step {1e3 * r['dt_s']:g} ms; the largest "
-            f"that divides the {1e3 * r['scan_s']:g} ms scan and the "
-            f"{1e3 * r['path_period_s']:g} ms path period: {1e3 * r['largest_dt_s']:g} ms. "
-            f"Target {target:g}: {'within' if max(a, b) >= target else 'beyond'} reach of the "
-            f"physics.")
-
-
-def _picture(results: dict[str, Any], path: Path) -> None:
-    """The results as a PNG: per scenario, wall seconds per simulated minute split by where they
-    go, against raw mj_step; and the cost per simulated minute as the parts in the system grow."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    fig, (ax, bx, cx) = plt.subplots(1, 3, figsize=(15, 4.2), width_ratios=(1.3, 1, 0.8))
-    parts = ("physics", "controllers", "signals", "recording", "loop")
-    colours = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:gray")
-    runs = results["runs"]
-    names = [r["scenario"] for r in runs]
-    bottom = [0.0] * len(runs)
-    for key, colour in zip(parts, colours):
-        vals = [60.0 * r["split_s"][key] / r["sim_s"] for r in runs]
-        ax.bar(names, vals, bottom=bottom, color=colour, label=key)
-        bottom = [b + v for b, v in zip(bottom, vals)]
-    # Raw mj_step for the same work: the bar over the loop/raw ratio timed on the same steps.
-    raw = [top / r["loop_over_raw"] if r.get("loop_over_raw") else top for r, top in zip(runs, bottom)]
-    ax.scatter(names, raw, marker="_", s=900, color="black", zorder=3,
-               label="raw mj_step, same steps")
-    for x, (r, top) in enumerate(zip(runs, bottom)):
-        ax.annotate(f"RTF {r['rtf']:.0f}", (x, top), ha="center", va="bottom")
-    for x, r in enumerate(runs):   # each cell's target real-time factor
-        target = TARGET_RTF_BY_SCENARIO.get(r["scenario"])
-        if target is not None:
-            ax.plot([x - 0.4, x + 0.4], [60.0 / target] * 2, color="tab:purple", ls="--", lw=1,
-                    label="target" if x == 0 else None)
-    ax.set_ylabel("wall s per simulated minute")
-    ax.set_title(f"where the time goes ({'shift' if not results['extrapolated'] else 'slice'} of "
-                 f"{results['slice_s']:g} s)")
-    ax.set_ylim(0.0, 1.7 * max(bottom))   # room for the legend above the bars
-    ax.legend(fontsize=8, loc="upper left", ncol=2)
-    _cost_panel(bx, results["parts_sweep"], "parts",
-                "parts in the system (belt queue, arrivals every 2 s)", "cost as the work grows",
-                log=True)
-    _cost_panel(cx, results["machines_sweep"], "machines", "machines served by the robot",
-                "cost as machines are added")
-    for r in results["machines_sweep"]:
-        cx.annotate(f"{3600.0 * r['parts_completed'] / r['sim_s']:.0f} parts/h",
-                    (r["machines"], 60.0 / r["rtf"]), textcoords="offset points",
-                    xytext=(0, 6), ha="center", fontsize=8)
-    if results["machines_sweep"]:
-        n = [r["machines"] for r in results["machines_sweep"]]
-        cx.set_xlim(min(n) - 0.5, max(n) + 0.5)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-
-
-def _cost_panel(ax: Any, rows: list[dict[str, Any]], key: str, xlabel: str, title: str,
-                log: bool = False) -> None:
-    """Wall seconds per simulated minute, whole loop and physics, against `row[key]`."""
-    if log:
-        ax.set_xscale("log")
-    if rows:
-        n = [r[key] for r in rows]
-        ax.plot(n, [60.0 / r["rtf"] for r in rows], "o-", label="whole loop")
-        ax.plot(n, [60.0 * r["split_s"]["physics"] / r["sim_s"] for r in rows], "s--",
-                label="physics")
-        ax.set_xticks(n, [str(k) for k in n])
-        ax.legend(fontsize=8)
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel("wall s per simulated minute")
-    ax.set_title(title)
-
-
 def _machine() -> dict[str, Any]:
     """The machine the figures were measured on."""
     cpu = ""
@@ -404,10 +258,10 @@ def _machine() -> dict[str, Any]:
 
 def _write(results: dict[str, Any], path: Path) -> None:
     """The table on stdout, the JSON at `path` and the picture next to it."""
-    _table(results)
+    table(results)
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(results, indent=2))
-    _picture(results, path.with_suffix(".png"))
+    picture(results, path.with_suffix(".png"))
 
 
 def merge(paths: list[Path], out: Path) -> dict[str, Any]:
