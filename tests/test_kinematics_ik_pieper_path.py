@@ -92,3 +92,19 @@ def test_jacobians_of_many_rows_are_fk_jacobian_of_each(name: str) -> None:
         T1, J1 = robot.fk_jacobian(qk)
         assert np.allclose(Tk, T1, rtol=0.0, atol=1e-14)
         assert np.allclose(Jk, J1, rtol=0.0, atol=1e-14)
+
+
+def test_without_joint_limits_the_nearest_two_pi_equivalent_is_taken() -> None:
+    """No qlim: every joint is the 2 pi equivalent nearest the previous point, as per point."""
+    robot = ROBOTS["puma560"]().with_qlim(None)
+    rng = np.random.default_rng(11)
+    limited = ROBOTS["puma560"]()
+    for _ in range(4):
+        q0, poses = _line(limited, rng)
+        q0 = q0 + 2.0 * np.pi * np.array([1, 0, -1, 2, 0, 1])   # off the principal range
+        q = ik_pieper_path(robot, poses, q0)
+        ref = [q0]
+        for T in poses[1:]:
+            ref.append(ik_pieper(robot, T, q_near=ref[-1])[0])
+        assert q is not None
+        assert np.max(np.abs(q - np.array(ref))) < SAME_RAD
