@@ -1,17 +1,22 @@
 """Simulation speed of the cell: real-time factor, where the wall time goes, scaling (the speed specification).
 
-    python bench/run.py [--slice-s 600] [--scenarios ...] [--replay-s 600] [--parts 10 50 200]
-                        [--sweep-s 60] [--sweep-reps 3] [--no-skip] [--json PATH]
+    python bench/run.py [--quick] [--slice-s 600] [--scenarios ...] [--replay-s 600]
+                        [--parts 10 50 200] [--sweep-s 60] [--sweep-reps 3] [--no-skip]
+                        [--runs-only] [--partial PATH] [--json PATH]
+    python bench/run.py --merge A.json B.json ... [--json PATH]
 
-For the default scenario and the double-gripper one, in one process:
-- the real-time factor over a whole 8-hour shift (28,800 s simulated; about 20 and 40 min of
-  wall time here, with a progress bar), or over a slice of `--slice-s` seconds extrapolated to
-  the shift;
+For the default scenario, the double-gripper one and the two-machine cell, in one process:
+- the real-time factor over a whole 8-hour shift (28,800 s simulated; 20-50 min of wall time
+  each here, with a progress bar), or over a slice of `--slice-s` seconds extrapolated to the
+  shift (`--quick`: 120 s slices and small sweeps, a check in a few minutes);
+- the Python cost per PLC scan (wall time of everything but mj_step, over the scans) and the
+  physics cost per simulated second (wall time in mj_step and the coasting, us per s), and
+  Python's share of the wall time;
 - the wall-time split of that run between physics (mj_step), controllers (logic blocks and the
   robot servo), signal exchange (plant inputs/outputs, part accounting, io blocks, contact watch),
   recording and the loop itself;
-- the ratio of the full loop to raw mj_step on the same model with the same state: a second run
-  (replay) copies the state before every physics call into a shadow MjData and times mj_step on
+- the ratio of the full loop to raw mj_step on the same model with the same state (the JSON's
+  `loop_over_raw`, kept for scripts; the table no longer shows it): a second run (replay) copies the state before every physics call into a shadow MjData and times mj_step on
   the copy; the real run then steps the original, so the timed steps start from exactly the loop's
   states and controls; the loop's own time is that run's wall time less the copies and the raw
   steps, over the same simulated slice;
@@ -31,7 +36,10 @@ For the default scenario and the double-gripper one, in one process:
   the scenario's `run.skip_quiescent`; `--no-skip` turns it off for every run to compare); the
   coasting's own cost is counted under physics.
 Prints a rich table, writes bench/results/run.json and the same figures as a picture next to it
-(run.png). Nothing here asserts on wall time.
+(run.png). Whole shifts of several scenarios are best run side by side, one process each
+(`--scenarios NAME --runs-only --json results/shift_NAME.json`; `--partial PATH` writes the
+record so far every simulated 10 minutes, so a run cut short still says how far it got), then
+joined into one table, JSON and picture with `--merge`. Nothing here asserts on wall time.
 """
 
 from __future__ import annotations
@@ -39,10 +47,12 @@ from __future__ import annotations
 import argparse
 import contextlib
 import dataclasses
+import datetime
 import json
 import math
 import os
 import platform
+import sys
 import time
 from pathlib import Path
 from typing import Any, Callable, Iterator
@@ -54,18 +64,27 @@ from cell.runner import build_cell, scenario_with
 from cell.scenario import load
 from cell.sweep import sweep
 from layout_fit import try_layouts, verdict
+from run_figures import SHIFT_S, picture, table
 
 BENCH_DIR = Path(__file__).resolve().parent
-SHIFT_S = 28_800.0                     # an 8-hour shift, s (the speed specification)
-SCENARIOS = ("robot_centred", "robot_centred_double")
+SCENARIOS = ("robot_centred", "robot_centred_double", "robot_centred_2mc")
 SWEEP_ARRIVAL_PERIOD_S = 2.0           # faster than any cycle: the belt queue fills
-TARGET_RTF = 480.0                     # the speed specification: a shift in at most 60 s
+# The speed specification, second round: real-time factor over a whole shift, per cell (the
+# default cell's 100 is a shift in at most 288 s).
+TARGET_RTF_BY_SCENARIO = {"robot_centred": 100.0, "robot_centred_double": 60.0,
+                          "robot_centred_2mc": 50.0}
+TARGET_RTF = TARGET_RTF_BY_SCENARIO["robot_centred"]
+TARGET_PYTHON_SHARE = 1.0 / 3.0        # everything but mj_step, of the wall time (default cell)
 # Scenarios with 1 and 2 machining centres around the robot, the rest as the default cell.
 MACHINE_SCENARIOS = {1: "robot_centred", 2: "robot_centred_2mc"}
 TARGET_OVERHEAD = 0.15                 # the speed specification: loop at most 15 % over raw mj_step
 TARGET_SCALING = 1.9                   # the speed specification: 1 -> 2 workers
 REPLAY_S = 600.0                       # the raw mj_step replay: the README's slice
 PROGRESS_CHUNK_S = 60.0               # simulated seconds between progress updates
+PARTIAL_EVERY_S = 600.0                # simulated seconds between --partial records
+# --quick: slices and sweeps small enough for a check in a few minutes.
+QUICK = {"slice_s": 120.0, "replay_s": 60.0, "parts": [10], "machines": [1], "sweep_s": 20.0,
+         "sweep_runs": 2, "sweep_reps": 1, "layout_s": 10.0}
 LAYOUT_RUN_S = 60.0                    # a 3- or 4-machine layout that builds is run this long
 SKIP = {"off": False}                  # --no-skip: run.skip_quiescent = false in every run
 
@@ -90,8 +109,10 @@ def _progress(label: str, total_s: float) -> Iterator[Callable[[float], None]]:
         yield lambda t: bar.update(task, completed=t)
 
 
-def _run(name: str, sim_s: float, seed: int = 1, **changes: Any) -> dict[str, Any]:
-    """Build and run `name` for sim_s; wall-time split and step statistics."""
+def _run(name: str, sim_s: float, seed: int = 1, partial: Callable[[dict[str, Any]], None] | None = None,
+         **changes: Any) -> dict[str, Any]:
+    """Build and run `name` for sim_s; wall-time split and step statistics. `partial`, when given,
+    gets the record so far every PARTIAL_EVERY_S simulated seconds."""
     sc = _scenario(name, sim_s, seed)
     if changes:
         sc = dataclasses.replace(sc, arrivals=dataclasses.replace(sc.arrivals, **changes))
@@ -114,7 +135,32 @@ def _run(name: str, sim_s: float, seed: int = 1, **changes: Any) -> dict[str, An
             t = min(sim_s, t + PROGRESS_CHUNK_S)
             sim.advance(t)
             advance(sim.t)
+            if partial is not None and t < sim_s - 1e-9 and \
+                    round(t / PROGRESS_CHUNK_S) % round(PARTIAL_EVERY_S / PROGRESS_CHUNK_S) == 0:
+                partial(_cpu_figures(_record(name, sc, cell, time.perf_counter() - w0,
+                                             time.process_time() - c0, build_s, awake, ncon,
+                                             scans)))
     wall, cpu = time.perf_counter() - w0, time.process_time() - c0
+    return _cpu_figures(_record(name, sc, cell, wall, cpu, build_s, awake, ncon, scans))
+
+
+def _cpu_figures(r: dict[str, Any]) -> dict[str, Any]:
+    """The Python and physics costs in CPU time: the wall-time split scaled by the run's CPU over
+    its wall time. The loop's clocks are wall clocks; on a machine shared with other work the
+    process waits for a core, which lengthens physics and Python alike, so the split's shares
+    hold while its seconds do not (added to a record that lacks them, e.g. an older file)."""
+    if "python_us_per_scan_cpu" not in r:
+        busy = min(1.0, r["cpu_s"] / max(r["wall_s"], 1e-9))
+        r["cpu_over_wall"] = busy
+        r["python_us_per_scan_cpu"] = r["python_us_per_scan"] * busy
+        r["physics_us_per_sim_s_cpu"] = r["physics_us_per_sim_s"] * busy
+    return r
+
+
+def _record(name: str, sc: Any, cell: Any, wall: float, cpu: float, build_s: float,
+            awake: list[int], ncon: list[int], scans: list[int]) -> dict[str, Any]:
+    """The figures of a run so far (see `_run`)."""
+    sim = cell.sim
     hooks = sim.wall_hooks_s
     loop = wall - sim.wall_physics_s - sim.wall_io_s - sim.wall_controllers_s - sim.wall_record_s - hooks
     counts = cell.plant.ledger.counts()
@@ -131,6 +177,12 @@ def _run(name: str, sim_s: float, seed: int = 1, **changes: Any) -> dict[str, An
                         "signals": sim.wall_io_s, "recording": sim.wall_record_s, "loop": loop},
             "us_per_step_physics": sim.wall_physics_s / max(sim.steps - (quiet.skipped_steps if quiet else 0), 1) * 1e6,
             "us_per_scan_logic": (wall - hooks - sim.wall_physics_s) / max(scans[0], 1) * 1e6,
+            # The speed specification's two costs: Python (all but mj_step and the coasting) per
+            # PLC scan, physics per simulated second; and Python's share of the wall time.
+            "python_us_per_scan": (wall - hooks - sim.wall_physics_s) / max(scans[0], 1) * 1e6,
+            "physics_us_per_sim_s": sim.wall_physics_s / max(sim.t, 1e-9) * 1e6,
+            "python_share": (wall - hooks - sim.wall_physics_s) / max(wall - hooks, 1e-9),
+            "scans": scans[0],
             "mean_awake_trees": awake[0] / max(scans[0], 1), "ntree": cell.plant.m.ntree,
             "mean_contacts": ncon[0] / max(scans[0], 1), "parts_completed": counts["parts_completed"],
             "parts_released": counts["parts_released"], "pool": len(cell.cmap.part_bodies),
@@ -192,137 +244,42 @@ def _sweep(workers: int, seeds: list[int], sim_s: float) -> float:
     return time.perf_counter() - w
 
 
-def _table(results: dict[str, Any]) -> None:
-    from rich.table import Table
-    con = Console(width=150)
-    t = Table(title=f"workcell speed ({results['machine']['cpus']} cpus, slice {results['slice_s']:g} s)")
-    for col in ("scenario", "RTF", "RTF cpu", "shift wall s", "physics", "controllers", "signals",
-                "recording", "loop", "us/step phys", "loop/raw mj_step", "ceiling RTF",
-                "awake trees", "contacts", "skipped"):
-        t.add_column(col, justify="right")
-    for r in results["runs"]:
-        sp = r["split_s"]
-        tot = r["wall_s"]
-        pct = {k: f"{100 * v / tot:.0f} %" for k, v in sp.items()}
-        ratio = r.get("loop_over_raw")
-        t.add_row(r["scenario"], f"{r['rtf']:.1f}", f"{r['rtf_cpu']:.1f}", f"{SHIFT_S / r['rtf']:.0f}", pct["physics"],
-                  pct["controllers"], pct["signals"], pct["recording"], pct["loop"],
-                  f"{r['us_per_step_physics']:.1f}", f"{ratio:.2f}" if ratio else "-",
-                  _ceiling(r["replay"]),
-                  f"{r['mean_awake_trees']:.1f}/{r['ntree']}", f"{r['mean_contacts']:.1f}",
-                  f"{100 * r['skipped_s'] / r['sim_s']:.0f} %" if r["skip_quiescent"] else "off")
-    con.print(t)
-    for r in results["runs"]:
-        con.print(_verdict(r, results["targets"]["rtf"]))
-    s = Table(title="cost as the work grows (parts in the system)")
-    for col in ("parts (pool)", "released", "RTF", "us/step phys", "us/scan logic", "awake trees", "contacts"):
-        s.add_column(col, justify="right")
-    for r in results["parts_sweep"]:
-        s.add_row(f"{r['parts']} ({r['pool']})", str(r["parts_released"]), f"{r['rtf']:.1f}",
-                  f"{r['us_per_step_physics']:.1f}", f"{r['us_per_scan_logic']:.0f}",
-                  f"{r['mean_awake_trees']:.1f}/{r['ntree']}", f"{r['mean_contacts']:.1f}")
-    con.print(s)
-    m = Table(title="cost as the work grows (machines served by the robot)")
-    for col in ("machines", "parts done", "parts/h", "RTF", "us/step phys", "us/scan logic",
-                "awake trees", "contacts", "skipped"):
-        m.add_column(col, justify="right")
-    for r in results["machines_sweep"]:
-        m.add_row(str(r["machines"]), str(r["parts_completed"]),
-                  f"{3600.0 * r['parts_completed'] / r['sim_s']:.0f}", f"{r['rtf']:.1f}",
-                  f"{r['us_per_step_physics']:.1f}", f"{r['us_per_scan_logic']:.0f}",
-                  f"{r['mean_awake_trees']:.1f}/{r['ntree']}", f"{r['mean_contacts']:.1f}",
-                  f"{100 * r['skipped_s'] / r['sim_s']:.0f} %" if r["skip_quiescent"] else "off")
-    con.print(m)
-    con.print(results["machines_note"])
-    sc = results["scaling"]
-    each = ", ".join(f"{a:.1f}/{b:.1f} s" for a, b in zip(sc["wall_1_s"], sc["wall_2_s"]))
-    con.print(f"sweep of {sc['runs']} runs x {sc['sim_s']:g} s, 1/2 workers: {each}: median "
-              f"{sc['speedup']:.2f}x (of {', '.join(f'{r:.2f}' for r in sc['speedups'])}; load "
-              f"average at start {sc['loadavg']:.2f})")
+def _machine() -> dict[str, Any]:
+    """The machine the figures were measured on."""
+    cpu = ""
+    with contextlib.suppress(OSError):
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    return {"cpus": os.cpu_count(), "cpu": cpu, "python": platform.python_version(),
+            "mujoco": mujoco.__version__, "platform": platform.platform()}
 
 
-def _ceiling(rep: dict[str, Any]) -> str:
-    a, b = rep.get("physics_ceiling_rtf"), rep.get("physics_floor_ceiling_rtf")
-    return "-" if a is None else f"{a:.0f}" + ("" if b is None else f" ({b:.0f})")
+def _write(results: dict[str, Any], path: Path) -> None:
+    """The table on stdout, the JSON at `path` and the picture next to it."""
+    table(results)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(results, indent=2))
+    picture(results, path.with_suffix(".png"))
 
 
-def _verdict(r: dict[str, Any], target: float) -> str:
-    """Whether the target real-time factor is within reach of the physics alone."""
-    rep = r["replay"]
-    a, b = rep.get("physics_ceiling_rtf"), rep.get("physics_floor_ceiling_rtf")
-    if a is None or b is None:
-        return f"{r['scenario']}: no physics step taken in the replay"
-    return (f"{r['scenario']}: raw mj_step alone, the loop at no cost: RTF {a:.0f} over the "
-            f"replay's {rep['sim_s']:g} s ({rep['raw_us_per_step']:.0f} us per step taken, "
-            f"{rep['stepped']} steps); RTF {b:.0f} if every step cost the cheapest 5 % "
-            f"({rep['raw_us_per_step_p05']:.0f} us). Step {1e3 * r['dt_s']:g} ms; the largest "
-            f"that divides the {1e3 * r['scan_s']:g} ms scan and the "
-            f"{1e3 * r['path_period_s']:g} ms path period: {1e3 * r['largest_dt_s']:g} ms. "
-            f"Target {target:g}: {'within' if max(a, b) >= target else 'beyond'} reach of the "
-            f"physics.")
-
-
-def _picture(results: dict[str, Any], path: Path) -> None:
-    """The results as a PNG: per scenario, wall seconds per simulated minute split by where they
-    go, against raw mj_step; and the cost per simulated minute as the parts in the system grow."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    fig, (ax, bx, cx) = plt.subplots(1, 3, figsize=(15, 4.2), width_ratios=(1.3, 1, 0.8))
-    parts = ("physics", "controllers", "signals", "recording", "loop")
-    colours = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:gray")
-    runs = results["runs"]
-    names = [r["scenario"] for r in runs]
-    bottom = [0.0] * len(runs)
-    for key, colour in zip(parts, colours):
-        vals = [60.0 * r["split_s"][key] / r["sim_s"] for r in runs]
-        ax.bar(names, vals, bottom=bottom, color=colour, label=key)
-        bottom = [b + v for b, v in zip(bottom, vals)]
-    # Raw mj_step for the same work: the bar over the loop/raw ratio timed on the same steps.
-    raw = [top / r["loop_over_raw"] for r, top in zip(runs, bottom)]
-    ax.scatter(names, raw, marker="_", s=900, color="black", zorder=3,
-               label="raw mj_step, same steps")
-    for x, (r, top) in enumerate(zip(runs, bottom)):
-        ax.annotate(f"RTF {r['rtf']:.0f}", (x, top), ha="center", va="bottom")
-    target = 60.0 / results["targets"]["rtf"]
-    ax.axhline(target, color="tab:purple", ls="--", lw=1, label=f"target (RTF {results['targets']['rtf']:g})")
-    ax.set_ylabel("wall s per simulated minute")
-    ax.set_title(f"where the time goes ({'shift' if not results['extrapolated'] else 'slice'} of "
-                 f"{results['slice_s']:g} s)")
-    ax.set_ylim(0.0, 1.7 * max(bottom))   # room for the legend above the bars
-    ax.legend(fontsize=8, loc="upper left", ncol=2)
-    _cost_panel(bx, results["parts_sweep"], "parts",
-                "parts in the system (belt queue, arrivals every 2 s)", "cost as the work grows",
-                log=True)
-    _cost_panel(cx, results["machines_sweep"], "machines", "machines served by the robot",
-                "cost as machines are added")
-    for r in results["machines_sweep"]:
-        cx.annotate(f"{3600.0 * r['parts_completed'] / r['sim_s']:.0f} parts/h",
-                    (r["machines"], 60.0 / r["rtf"]), textcoords="offset points",
-                    xytext=(0, 6), ha="center", fontsize=8)
-    if results["machines_sweep"]:
-        n = [r["machines"] for r in results["machines_sweep"]]
-        cx.set_xlim(min(n) - 0.5, max(n) + 0.5)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-
-
-def _cost_panel(ax: Any, rows: list[dict[str, Any]], key: str, xlabel: str, title: str,
-                log: bool = False) -> None:
-    """Wall seconds per simulated minute, whole loop and physics, against `row[key]`."""
-    if log:
-        ax.set_xscale("log")
-    if rows:
-        n = [r[key] for r in rows]
-        ax.plot(n, [60.0 / r["rtf"] for r in rows], "o-", label="whole loop")
-        ax.plot(n, [60.0 * r["split_s"]["physics"] / r["sim_s"] for r in rows], "s--",
-                label="physics")
-        ax.set_xticks(n, [str(k) for k in n])
-        ax.legend(fontsize=8)
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel("wall s per simulated minute")
-    ax.set_title(title)
+def merge(paths: list[Path], out: Path) -> dict[str, Any]:
+    """Join the runs of several result files (one scenario each, run side by side) into one."""
+    parts = [json.loads(Path(p).read_text()) for p in paths]
+    first = parts[0]
+    # A --partial file's last run was cut short: it says so (and how far it got, `sim_s`).
+    runs = [{**_cpu_figures(r), "partial": bool(res.get("partial")) and i == len(res["runs"]) - 1}
+            for res in parts for i, r in enumerate(res["runs"])]
+    results = {**first, "runs": runs,
+               "merged_from": [str(p) for p in paths],
+               "slice_s": max(res["slice_s"] for res in parts),
+               "extrapolated": any(res["extrapolated"] for res in parts),
+               "date": ", ".join(sorted({res.get("date", "") for res in parts}))}
+    for key in ("parts_sweep", "machines_sweep"):
+        results[key] = [r for res in parts for r in res.get(key, [])]
+    _write(results, out)
+    return results
 
 
 def main(argv: list[str] | None = None) -> dict[str, Any]:
@@ -332,6 +289,9 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
                          "(default: the whole 8-hour shift)")
     ap.add_argument("--shift", action="store_true", help="simulate the whole 8-hour shift "
                     "(the default; overrides --slice-s)")
+    ap.add_argument("--quick", action="store_true",
+                    help="a check in a few minutes: " + ", ".join(f"--{k.replace('_', '-')} {v}"
+                                                            for k, v in QUICK.items()))
     ap.add_argument("--scenarios", nargs="*", default=list(SCENARIOS))
     ap.add_argument("--replay-s", type=float, default=REPLAY_S,
                     help=f"slice of the raw mj_step replay (default {REPLAY_S:g} s, or the slice "
@@ -346,19 +306,42 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
                     help="simulated seconds to run a 3- or 4-machine layout that builds "
                          f"(default {LAYOUT_RUN_S:g})")
     ap.add_argument("--no-skip", action="store_true", help="run.skip_quiescent = false everywhere")
+    ap.add_argument("--runs-only", action="store_true",
+                    help="only the scenarios' runs (no parts, machines, layouts or sweep)")
+    ap.add_argument("--partial", type=Path, default=None,
+                    help="write the run so far here every simulated 10 minutes")
+    ap.add_argument("--merge", type=Path, nargs="+", default=None,
+                    help="join these result files into one table, JSON and picture")
     ap.add_argument("--json", type=Path, default=BENCH_DIR / "results" / "run.json")
     args = ap.parse_args(argv)
+    if args.merge:
+        return merge(args.merge, args.json)
+    if args.quick:
+        for key, value in QUICK.items():
+            if key != "slice_s" or args.slice_s is None:
+                setattr(args, key, value)
     SKIP["off"] = args.no_skip
-    whole = args.shift or args.slice_s is None
+    whole = (args.shift or args.slice_s is None) and not args.quick
     slice_s = SHIFT_S if whole else args.slice_s
     results: dict[str, Any] = {
-        "machine": {"cpus": os.cpu_count(), "python": platform.python_version(),
-                    "mujoco": mujoco.__version__, "platform": platform.platform()},
+        "machine": _machine(),
+        "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+        "command": "python bench/run.py " + " ".join(argv if argv is not None else sys.argv[1:]),
         "slice_s": slice_s, "extrapolated": not whole, "skip_quiescent": not args.no_skip,
-        "targets": {"rtf": TARGET_RTF, "loop_overhead": TARGET_OVERHEAD, "scaling": TARGET_SCALING},
+        "targets": {"rtf": TARGET_RTF, "rtf_by_scenario": dict(TARGET_RTF_BY_SCENARIO),
+                    "python_share": TARGET_PYTHON_SHARE, "loop_overhead": TARGET_OVERHEAD,
+                    "scaling": TARGET_SCALING},
         "runs": [], "parts_sweep": [], "machines_sweep": []}
+
+    def partial(record: dict[str, Any]) -> None:
+        args.partial.parent.mkdir(parents=True, exist_ok=True)
+        tmp = args.partial.with_suffix(".tmp")   # whole or not at all, for a reader meanwhile
+        tmp.write_text(json.dumps({**results, "runs": results["runs"] + [record],
+                                   "partial": True}, indent=2))
+        tmp.replace(args.partial)
+
     for name in args.scenarios:
-        r = _run(name, slice_s)
+        r = _run(name, slice_s, partial=partial if args.partial is not None else None)
         rep = _replay(name, min(args.replay_s, slice_s))
         r["replay"] = rep
         # Full loop (physics, controllers, signals) against raw mj_step over the same steps
@@ -366,6 +349,9 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
         r["loop_over_raw"] = rep["loop_over_raw"]
         r["shift_wall_s"] = SHIFT_S / r["rtf"]
         results["runs"].append(r)
+    if args.runs_only:
+        _write(results, args.json)
+        return results
     for n in args.parts:
         r = _run("robot_centred", min(args.sweep_s * 2, slice_s), max_queue=n,
                  kind="periodic", period_s=SWEEP_ARRIVAL_PERIOD_S)
@@ -399,11 +385,9 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     results["scaling"] = {"runs": len(seeds), "sim_s": args.sweep_s,
                           "wall_1_s": [w1 for w1, _ in pairs], "wall_2_s": [w2 for _, w2 in pairs],
                           "speedups": [w1 / w2 for w1, w2 in pairs],
-                          "speedup": ratios[len(ratios) // 2], "loadavg": load_avg}
-    _table(results)
-    args.json.parent.mkdir(parents=True, exist_ok=True)
-    args.json.write_text(json.dumps(results, indent=2))
-    _picture(results, args.json.with_suffix(".png"))
+                          "speedup": ratios[len(ratios) // 2] if ratios else None,
+                          "loadavg": load_avg}
+    _write(results, args.json)
     return results
 
 
