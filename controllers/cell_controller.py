@@ -317,6 +317,15 @@ class CellController:
         self._m = self._machine_sig[self.target]
         image[self.target_signal] = machines[self.target]
 
+    def serve(self, k: int, image: SignalImage | None = None) -> None:
+        """Make machine `k` (its index in `config.all_machines`) the target; with `image`, mirror
+        it in `<cell>.target_machine` (a cell of one machine has no such signal)."""
+        machines = self.config.all_machines
+        self.target = k
+        self._m = self._machine_sig[k]
+        if image is not None and len(machines) > 1:
+            image[self.target_signal] = machines[k]
+
     def _count_unload(self, image: SignalImage) -> None:
         self.faults.on_unload(self.target)
         self.unloads += 1

@@ -7,7 +7,7 @@ the same scan, and those after it wrote in the scan before.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from typing import Protocol
 
 from cell.errors import ScenarioError
@@ -106,9 +106,12 @@ class Controllers:
 
 
 def build_controllers(cell: CellConfig, machine: MachineConfig | Sequence[MachineConfig],
-                      conveyor: ConveyorConfig | None = None) -> Controllers:
+                      conveyor: ConveyorConfig | None = None,
+                      make_cell: Callable[[CellConfig], CellController] = CellController
+                      ) -> Controllers:
     """Conveyor, machine (each of several, in order) and cell controllers in scan order (the
-    robot is appended by the caller)."""
+    robot is appended by the caller); `make_cell` builds the cell controller (a subclass, e.g.
+    the task controller an outside chooser drives)."""
     conveyor = conveyor or ConveyorConfig(cell.conveyor)
     machines = [machine] if isinstance(machine, MachineConfig) else list(machine)
     names = tuple(m.name for m in machines)
@@ -116,4 +119,4 @@ def build_controllers(cell: CellConfig, machine: MachineConfig | Sequence[Machin
         raise ScenarioError(f"machine controllers {names} do not match the cell's machines "
                             f"{cell.all_machines}")
     return Controllers([ConveyorController(conveyor), *(MachineController(m) for m in machines),
-                        CellController(cell)])
+                        make_cell(cell)])

@@ -7,6 +7,7 @@ controllers/ see only the signal image. `build_cell` returns the `Cell` that cel
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -24,7 +25,7 @@ from cell.sim.faults import FaultInjector
 from cell.sim.loop import Simulation
 from cell.sim.plant import Plant
 from cell.trajectory.payload_check import PayloadCheck
-from controllers.cell_controller import CellConfig
+from controllers.cell_controller import CellConfig, CellController
 from controllers.fault_config import FaultConfig
 from controllers.machine import MachineConfig
 from controllers.robot import RobotController
@@ -67,8 +68,11 @@ def _watch(cmap: CellMap) -> tuple[np.ndarray, dict[int, str]]:
     return mask, {**GROUPS, **WATCH_GROUPS}
 
 
-def build_cell(scenario: Scenario, recorder=None) -> Cell:
-    """Compose plant, program and controllers for `scenario`."""
+def build_cell(scenario: Scenario, recorder=None,
+               make_cell: Callable[[CellConfig], CellController] = CellController) -> Cell:
+    """Compose plant, program and controllers for `scenario`; `make_cell` builds the cell
+    controller from its config (default the built-in sequencer; cell.gym passes the task
+    controller)."""
     cmap = compile_cell(scenario)
     program = build_program(scenario, cmap)
     events: list[dict[str, Any]] = []
@@ -104,7 +108,7 @@ def build_cell(scenario: Scenario, recorder=None) -> Cell:
     machine_cfgs = [MachineConfig(name=mc.name, machining_time_s=mc.machining_time_s,
                                   robot_zones=(f"{rs.name}.in_zone.{mc.name}",))
                     for mc in machines]
-    controllers = build_controllers(cell_cfg, machine_cfgs)
+    controllers = build_controllers(cell_cfg, machine_cfgs, make_cell=make_cell)
     controllers.append(robot)
     safety = build_safety(scenario, cmap, program.tools, plant, robot, log)
     io_blocks = [safety.io] if safety is not None else []
