@@ -53,7 +53,8 @@ class Harness:
     """Fake plant + controllers + forcer, stepped at `SCAN_S`."""
 
     def __init__(self, variant: str = "single", n_slots: int = 4, machining_time_s: float = 8.0,
-                 arrivals: list[float] | None = None, times: FakeTimes | None = None) -> None:
+                 arrivals: list[float] | None = None, times: FakeTimes | None = None,
+                 make_cell: Callable[[CellConfig], CellController] = CellController) -> None:
         self.cfg = CellConfig(variant=variant, n_slots=n_slots)
         self.image = SignalImage()
         self.plant = FakePlant(self.cfg, times or FakeTimes(),
@@ -61,7 +62,7 @@ class Harness:
                                                                       for i in range(200)],
                                machining_time_s)
         self.controllers: Controllers = build_controllers(
-            self.cfg, MachineConfig(machining_time_s=machining_time_s))
+            self.cfg, MachineConfig(machining_time_s=machining_time_s), make_cell=make_cell)
         self.forcer = Forcer()
         self.controllers.insert(0, self.forcer)
         self.controllers.insert(3, self.forcer)  # after conveyor and machine, before the cell

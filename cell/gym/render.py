@@ -4,8 +4,10 @@ The OpenGL context is chosen by `MUJOCO_GL` when it is set (`egl`, `osmesa`, `gl
 which needs no display (Debian: libegl1, libegl-mesa0, libgl1-mesa-dri; Mesa's llvmpipe renders
 on the CPU). `mujoco.Renderer` takes its context from `MUJOCO_GL` as read at `import mujoco`,
 so it would need a display whenever MuJoCo was imported without the variable set; here the
-context is made directly. The camera looks down on the cell from the front-right at
-`CAMERA_ELEVATION_DEG`, framing the robot and its stations.
+context is made directly. The camera looks down on the cell from behind the robot's
+left (`CAMERA_AZIMUTH_DEG`), steeply enough that the machines' enclosures hide neither the robot
+nor the conveyor and the pallet. `segment` renders MuJoCo's segmentation: the geom seen at each
+pixel.
 """
 
 from __future__ import annotations
@@ -19,10 +21,10 @@ import numpy as np
 from cell.errors import CellError
 
 # Free camera: what it looks at (m, world), how far back (m), azimuth and elevation (deg).
-CAMERA_LOOKAT_M = (0.0, 0.0, 0.6)
-CAMERA_DISTANCE_M = 3.2
-CAMERA_AZIMUTH_DEG = 135.0
-CAMERA_ELEVATION_DEG = -35.0
+CAMERA_LOOKAT_M = (0.0, 0.0, 0.5)
+CAMERA_DISTANCE_M = 3.4
+CAMERA_AZIMUTH_DEG = -135.0
+CAMERA_ELEVATION_DEG = -55.0
 
 
 def _gl_context(width: int, height: int) -> Any:
@@ -74,6 +76,22 @@ class CellRenderer:
         rgb = np.empty((self.height, self.width, 3), dtype=np.uint8)
         mujoco.mjr_readPixels(rgb, None, self._rect, self._con)
         return np.flipud(rgb).copy()
+
+    def segment(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
+        """The geom id seen at each pixel of the frame of `data`, (height, width) int, -1 none."""
+        flags = self._scene.flags
+        flags[mujoco.mjtRndFlag.mjRND_SEGMENT] = flags[mujoco.mjtRndFlag.mjRND_IDCOLOR] = 1
+        try:
+            rgb = self.render(model, data).astype(np.int64)
+        finally:
+            flags[mujoco.mjtRndFlag.mjRND_SEGMENT] = flags[mujoco.mjtRndFlag.mjRND_IDCOLOR] = 0
+        seg = rgb[..., 0] + rgb[..., 1] * 256 + rgb[..., 2] * 65536   # segid + 1; 0 background
+        scene = self._scene
+        lookup = np.full(scene.ngeom + 1, -1, dtype=np.int64)
+        for g in scene.geoms[:scene.ngeom]:
+            if g.segid >= 0 and g.objtype == mujoco.mjtObj.mjOBJ_GEOM:
+                lookup[g.segid + 1] = g.objid
+        return lookup[np.clip(seg, 0, scene.ngeom)]
 
     def close(self) -> None:
         """Free the GL resources."""
