@@ -17,7 +17,7 @@ States: those of the built-in table, and `ready`. Alarms: those of the cell cont
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 from cell.errors import ScenarioError
@@ -26,7 +26,8 @@ from controllers.cell_controller import CellConfig, CellController
 from controllers.cell_tasks import (EMPTY, FETCH, FINISHED, HOLDING_NAMES, LOAD, PLACE, RAW,
                                     READY, RECOVER, SWAP, UNLOAD, WAIT, Task, cell_tasks,
                                     task_table)
-from controllers.statemachine import Condition, StateMachine
+from controllers.statemachine import Action, Condition, StateMachine
+from controllers.table import Table
 
 # A decision is due at least this often while the cell waits in `ready`, s (simulated).
 DEFAULT_MAX_WAIT_S = 5.0
@@ -54,8 +55,10 @@ class TaskMachine(StateMachine):
     """A `StateMachine` that calls `on_ready(image, entered)` after its step while in `ready`
     (`entered`: the state was entered in this scan)."""
 
-    def __init__(self, *args, on_ready: Callable[[SignalImage, bool], None], **kwargs) -> None:
-        super().__init__(*args, **kwargs)
+    def __init__(self, table: Table, conditions: Mapping[str, Condition],
+                 actions: Mapping[str, Action], state_signal: str | None,
+                 on_ready: Callable[[SignalImage, bool], None]) -> None:
+        super().__init__(table, conditions, actions, state_signal)
         self.on_ready = on_ready
 
     def scan(self, image: SignalImage) -> bool:

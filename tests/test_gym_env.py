@@ -28,7 +28,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 def test_check_env_passes() -> None:
     env = gymnasium.make(ENV_ID, scenario="robot_centred_2mc", duration_s=15.0)
-    check_env(env.unwrapped, skip_render_check=True)
+    check_env(env.unwrapped)   # with an rgb_array twin made from its spec, rendered
     env.close()
 
 
