@@ -1,7 +1,7 @@
 """Train a masked tabular Q-learning policy on the WorkCell env, then evaluate it greedily.
 
     python examples/train_tabular_q.py [SCENARIO] [--episodes N] [--duration S] [--seed N]
-                                       [--eval-episodes N] [--json PATH]
+                                       [--eval-episodes N] [--eval-duration S] [--json PATH]
 
 The state is what a cell engineer would look at when choosing the next task: the task that just
 ended, what each gripper holds, the mask, and per machine whether a part is in its fixture and
@@ -102,11 +102,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--duration", type=float, default=300.0, help="simulated s per episode")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--eval-episodes", type=int, default=2)
+    ap.add_argument("--eval-duration", type=float, default=300.0, help="simulated s per episode")
     ap.add_argument("--json", help="write the training and evaluation figures to this path")
     args = ap.parse_args(argv)
     agent, training = train(args.scenario, args.episodes, args.duration, args.seed)
     agent.epsilon = 0.0
-    env = gymnasium.make(ENV_ID, scenario=args.scenario, duration_s=args.duration)
+    env = gymnasium.make(ENV_ID, scenario=args.scenario, duration_s=args.eval_duration)
     runs = [run_episode(env, agent, seed=args.seed + 1000 + k) for k in range(args.eval_episodes)]
     env.close()
     done = sum(r["parts_completed"] for r in runs)
