@@ -100,7 +100,8 @@ def task_ends(config: CellConfig, table: Table) -> tuple[TaskEnd, ...]:
     }
     ends = tuple(end_of[s] for s in decision_states(config.variant, table))
     if config.variant == "double":
-        ends += (TaskEnd("unload_retracting", "robot_done", ("grasp_sensed.gB", "gripper_open.gA")),)
+        ends += (TaskEnd("unload_retracting", "robot_done",
+                         ("grasp_sensed.gB", "gripper_open.gA")),)
     return ends
 
 

@@ -1,6 +1,7 @@
 """Evaluate policies on the WorkCell Gymnasium env: the built-in sequencer and a random masked one.
 
-    python examples/gym_policies.py [SCENARIO] [--duration S] [--episodes N] [--seed N] [--json PATH]
+    python examples/gym_policies.py [SCENARIO] [--duration S] [--episodes N] [--seed N]
+                                    [--json PATH]
 
 Each policy runs `--episodes` episodes of `--duration` simulated seconds (episode k with seed
 `--seed` + k); a row per policy gives the parts finished per episode, the throughput over the

@@ -41,7 +41,8 @@ class TabularQ:
         self.n = u.action_space.n
         sig = {n: i for i, n in enumerate(u.observation_names["signals"])}
         machines = u.observation_names["machine_time_left_s"]
-        self._watch = [sig[f"{m}.{s}"] for m in machines for s in ("part_present", "cycle_complete")]
+        self._watch = [sig[f"{m}.{s}"] for m in machines
+                       for s in ("part_present", "cycle_complete")]
         self.q: dict[tuple, np.ndarray] = defaultdict(lambda: np.full(self.n, Q_INITIAL))
         self.rng = np.random.default_rng(seed)
         self.epsilon = 0.0

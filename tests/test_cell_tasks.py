@@ -1,4 +1,4 @@
-"""The cell controller's tasks for an outside chooser, against the built-in tables and the fake plant.
+"""The cell controller's tasks for an outside chooser, against the built-in tables and fake plant.
 
 The task table must be the built-in sequence cut at its decisions (nothing else changed), its
 station tasks guarded at least as the built-in sequence guards the same moves, the built-in

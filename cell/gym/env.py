@@ -148,7 +148,8 @@ class WorkCellEnv(gym.Env):
             raise RuntimeError("WorkCell-v0: step() called on an ended episode; call reset()")
         a = int(action)
         if not self.action_space.contains(a):
-            raise ScenarioError(f"WorkCell-v0: action {action!r} is not in 0..{self.action_space.n - 1}")
+            raise ScenarioError(f"WorkCell-v0: action {action!r} is not in "
+                                f"0..{self.action_space.n - 1}")
         t0 = self.cell.sim.t
         message = self._driver.send(a)
         ctrl = task_controller(self.cell)
