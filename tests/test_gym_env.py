@@ -2,8 +2,9 @@
 
 `check_env` is Gymnasium's own checker; the same seed must give the same observations, rewards
 and infos; `make_vec` must run the env in one process (sync) and in subprocesses (async) with
-the same results; a frame rendered offscreen with no display and no MUJOCO_GL must be an image of
-the cell in which MuJoCo's segmentation finds the robot's geoms, moved between two decisions.
+the same results; a masked choice starts nothing and costs its penalty; a robot fault ends the
+episode; a frame rendered offscreen with no display and no MUJOCO_GL must be an image of the
+cell in which MuJoCo's segmentation finds the robot's geoms, moved between two decisions.
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ from gymnasium.utils.env_checker import check_env, data_equivalence
 
 import cell  # noqa: F401  (registers workcell/WorkCell-v0)
 from cell.errors import ScenarioError
-from cell.gym import ENV_ID, MaskedRandomPolicy, WorkCellEnv
+from cell.gym import ENV_ID, MaskedRandomPolicy, SequencerPolicy, WorkCellEnv
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -139,3 +140,22 @@ def test_a_rendered_frame_shows_the_robot_moving(tmp_path: Path) -> None:
     changed = np.abs(frames[0].astype(int) - frames[1].astype(int)).sum(axis=2) > 30
     assert changed[moved].mean() > 0.5
     assert json.dumps(int(changed.sum()))
+
+
+def test_a_robot_fault_ends_the_episode() -> None:
+    """A 1 s job timeout stops the robot on its first long move (to the pallet): terminated,
+    with the robot_fault alarm's penalty in the last step."""
+    env = WorkCellEnv("robot_centred", duration_s=40.0, overrides={"robot.job_timeout_s": 1.0})
+    policy = SequencerPolicy.for_env(env)
+    obs, info = env.reset()
+    done = False
+    while not done:
+        obs, reward, terminated, truncated, info = env.step(policy(obs, info))
+        done = terminated or truncated
+    assert terminated and not truncated and info["end"] == "robot_fault"
+    assert env.cell.image["r1.fault"] is True and info["t_s"] < 40.0
+    assert info["counts"]["faults"] >= 1 and reward <= -1.0
+    assert not info["action_mask"].any()
+    with pytest.raises(RuntimeError):
+        env.step(0)
+    env.close()
