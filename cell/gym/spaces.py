@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
+from cell.errors import ScenarioError
 from cell.sim.parts import FINISHED, IN_PROCESS, SCRAPPED, WAITING
 from controllers.conveyor import ConveyorController
 from controllers.machine import MachineController
@@ -48,9 +49,12 @@ def _machines(cell: Any) -> list[tuple[str, StateMachine]]:
 
 
 def task_controller(cell: Any) -> TaskCellController:
-    """The cell's task controller (the env composes the cell with one)."""
-    (ctrl,) = cell.controllers.of_type(TaskCellController)
-    return ctrl
+    """The cell's task controller (the env composes the cell with one; one robot only)."""
+    ctrls = cell.controllers.of_type(TaskCellController)
+    if len(ctrls) != 1:
+        raise ScenarioError(f"{cell.scenario.source or cell.scenario.name}: robots: the "
+                            f"WorkCell env drives a cell of one robot, this one has {len(ctrls)}")
+    return ctrls[0]
 
 
 class ObservationLayout:
