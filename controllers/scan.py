@@ -7,7 +7,7 @@ the same scan, and those after it wrote in the scan before.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from typing import Protocol
 
 from cell.errors import ScenarioError
@@ -113,9 +113,12 @@ class Controllers:
 def build_controllers(cell: CellConfig | Sequence[CellConfig],
                       machine: MachineConfig | Sequence[MachineConfig],
                       conveyor: ConveyorConfig | None = None,
-                      zones: Sequence[ZoneConfig] = ()) -> Controllers:
+                      zones: Sequence[ZoneConfig] = (),
+                      make_cell: Callable[[CellConfig], CellController] = CellController
+                      ) -> Controllers:
     """Conveyor, machine (each of several, in order), zone arbiters and cell controllers (one
-    per robot) in scan order (the robots are appended by the caller)."""
+    per robot) in scan order (the robots are appended by the caller); `make_cell` builds each
+    cell controller (a subclass, e.g. the task controller an outside chooser drives)."""
     cells = [cell] if isinstance(cell, CellConfig) else list(cell)
     conveyor = conveyor or ConveyorConfig(cells[0].conveyor)
     machines = [machine] if isinstance(machine, MachineConfig) else list(machine)
@@ -125,4 +128,4 @@ def build_controllers(cell: CellConfig | Sequence[CellConfig],
         raise ScenarioError(f"machine controllers {names} do not match the cell's machines "
                             f"{served}")
     return Controllers([ConveyorController(conveyor), *(MachineController(m) for m in machines),
-                        *(ZoneArbiter(z) for z in zones), *(CellController(c) for c in cells)])
+                        *(ZoneArbiter(z) for z in zones), *(make_cell(c) for c in cells)])

@@ -7,6 +7,7 @@ controllers/ see only the signal image. `build_cell` returns the `Cell` that cel
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -25,7 +26,7 @@ from cell.sim.faults import FaultInjector
 from cell.sim.loop import Simulation
 from cell.sim.plant import Plant
 from cell.trajectory.payload_check import PayloadCheck
-from controllers.cell_controller import CellConfig
+from controllers.cell_controller import CellConfig, CellController
 from controllers.fault_config import FaultConfig
 from controllers.machine import MachineConfig
 from controllers.robot import RobotController
@@ -132,8 +133,11 @@ def _robot_parts(scenario: Scenario, cmap: CellMap, rs: RobotSpec, zone: str) ->
     return _RobotParts(program, robot, cell_cfg, machine_cfgs, check)
 
 
-def build_cell(scenario: Scenario, recorder=None) -> Cell:
-    """Compose plant, programs and controllers for `scenario` (one or several robots)."""
+def build_cell(scenario: Scenario, recorder=None,
+               make_cell: Callable[[CellConfig], CellController] = CellController) -> Cell:
+    """Compose plant, programs and controllers for `scenario` (one or several robots);
+    `make_cell` builds each robot's cell controller from its config (default the built-in
+    sequencer; cell.gym passes the task controller)."""
     cmap = compile_cell(scenario)
     events: list[dict[str, Any]] = []
 
@@ -152,7 +156,7 @@ def build_cell(scenario: Scenario, recorder=None) -> Cell:
                   home_q=np.concatenate([p.program.points["home"] for p in parts]))
     controllers = build_controllers([p.cell for p in parts],
                                     [mc for p in parts for mc in p.machines],
-                                    zones=[zone] if zone else [])
+                                    zones=[zone] if zone else [], make_cell=make_cell)
     for p in parts:
         controllers.append(p.robot)
     safety = build_safety(scenario, cmap, first.program.tools, plant, first.robot, log)
