@@ -1,7 +1,8 @@
 """A robot program as data: taught points, moves and named jobs.
 
 A taught point is a joint vector (rad, shape (n,)) or a pose world_T_tcp (4x4, m) of the job's
-tool; a `Move` goes to one point by one motion type ("slew" | "joint" | "linear") at a speed
+tool; a `Move` goes to one point by one motion type ("slew" | "joint" | "linear", or "track":
+the first joint, a floor track, alone to the point's track position, the arm held) at a speed
 fraction; a `Job` is a named tuple of moves run with one tool frame (e.g. "gA" or "gB" of a
 double gripper). Obstacles are avoided by via points written in the job (approach and retract
 points above a station), not by a hidden planner.
@@ -15,7 +16,7 @@ import numpy as np
 
 from cell.errors import ScenarioError
 
-MOVE_KINDS: tuple[str, ...] = ("slew", "joint", "linear")
+MOVE_KINDS: tuple[str, ...] = ("slew", "joint", "linear", "track")
 
 
 @dataclass(frozen=True)

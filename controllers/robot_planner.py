@@ -130,6 +130,10 @@ class MotionPlanner:
                 self.tool_robots[tool], q_from, self.pose(move.point, tool),
                 self.tcp_speed_mps * move.speed, self.tcp_accel_mps2,
                 vmax=self.vmax, amax=self.amax, rate_hz=self.path_rate_hz)
+        elif move.kind == "track":   # the track alone to the point's position, the arm held
+            target = q_from.copy()
+            target[0] = self.joint_target(move.point, tool, q_from)[0]
+            traj = joint_move(q_from, target, self.vmax, self.amax, speed=move.speed)
         else:
             target = self.joint_target(move.point, tool, q_from)
             motion = slew if move.kind == "slew" else joint_move

@@ -22,10 +22,11 @@ from cell.build.frames import yaw_quat
 from cell.build.safety_layout import add_safety
 from cell.devices import attach_device
 from cell.devices.fence import POST_SIDE_M as FENCE_POST_M
+from cell.devices.rail import BEAM_OVERRUN_M, CARRIAGE_HALF_XY_M, build_rail
 from cell.errors import ModelError, ScenarioError
 from cell.kinematics.robot_kinds import CONFIGURATIONS
 from cell.paths import MODELS_DIR
-from cell.scenario import PalletSpec, RobotSpec, Scenario
+from cell.scenario import PalletSpec, RailSpec, RobotSpec, Scenario
 
 
 PEDESTAL_HALF_XY_M = 0.16        # robot pedestal footprint, chosen: wider than the arm6 base
@@ -105,8 +106,10 @@ def build_spec(scenario: Scenario) -> mujoco.MjSpec:
                    rgba=[0.55, 0.57, 0.6, 1])
     world.add_light(name="sun", pos=[0, 0, 4], dir=[0, 0, -1], type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL)
 
+    carriage = _add_rail(spec, scenario.rail) if scenario.mobile else None
     for robot in scenario.all_robots:
-        _add_robot(spec, robot, scenario.gripper.kind)
+        _add_robot(spec, robot, scenario.gripper.kind, carriage,
+                   scenario.rail.yaw_deg if carriage is not None else 0.0)
     _add_device(spec, "conveyor", scenario.conveyor.name, scenario.conveyor.pick_xyz,
                 scenario.conveyor.yaw_deg)
     for mc in scenario.all_machines:
@@ -127,9 +130,39 @@ def _add_device(spec: mujoco.MjSpec, kind: str, name: str, xyz, yaw_deg: float) 
                   quat=tuple(yaw_quat(np.radians(yaw_deg))))
 
 
-def _add_robot(spec: mujoco.MjSpec, robot: RobotSpec, gripper_kind: str) -> None:
-    """Robot `robot` on its pedestal, with the gripper at its flange (`<robot>/g/`)."""
+def _add_rail(spec: mujoco.MjSpec, rail: RailSpec) -> mujoco.MjsBody:
+    """The floor track `rail` (cell.devices.rail) at its start, turned along its travel; the
+    carriage body the robot stands on."""
+    x, y = rail.start_xy
+    attach_device(spec, build_rail(rail.length_m, rail.carriage_height_m), f"{rail.name}/",
+                  pos=(x, y, 0.0), quat=tuple(yaw_quat(np.radians(rail.yaw_deg))))
+    return spec.body(f"{rail.name}/carriage")
+
+
+def _add_robot(spec: mujoco.MjSpec, robot: RobotSpec, gripper_kind: str,
+               carriage: mujoco.MjsBody | None = None, rail_yaw_deg: float = 0.0) -> None:
+    """Robot `robot` on its pedestal (or at the `mount` of a rail's `carriage`, turned to its
+    base yaw in the world), with the gripper at its flange (`<robot>/g/`)."""
     base = np.array(robot.base_xyz, dtype=float)
+    if carriage is not None:
+        mount = next(s for s in carriage.sites if s.name.endswith("mount"))
+        attach_device(spec, device_spec(robot.model), f"{robot.name}/", body=carriage,
+                      pos=tuple(mount.pos),
+                      quat=tuple(yaw_quat(np.radians(robot.base_yaw_deg - rail_yaw_deg))))
+    else:
+        _add_pedestal_robot(spec, robot, base)
+    kind, _ = GRIPPERS[gripper_kind]
+    flange = spec.site(f"{robot.name}/flange")
+    if flange is None:
+        raise ModelError(f"models/{robot.model}: the robot has no 'flange' site")
+    gripper = device_spec(kind)
+    for body in gripper.bodies:
+        body.gravcomp = 1.0   # the arm's servos carry the tool through actuator gravity compensation
+    spec.attach(gripper, prefix=f"{robot.name}/g/", site=flange)
+
+
+def _add_pedestal_robot(spec: mujoco.MjSpec, robot: RobotSpec, base: np.ndarray) -> None:
+    """Robot `robot` at `base` on the floor, on a pedestal when it stands above the floor."""
     if robot.pedestal and base[2] > 0.0:
         h = base[2] / 2
         spec.worldbody.add_geom(name=f"{robot.name}/pedestal", type=mujoco.mjtGeom.mjGEOM_BOX,
@@ -141,14 +174,6 @@ def _add_robot(spec: mujoco.MjSpec, robot: RobotSpec, gripper_kind: str) -> None
                       quat=tuple(yaw_quat(np.radians(robot.base_yaw_deg))))
     else:
         _add_device(spec, robot.model, robot.name, base, robot.base_yaw_deg)
-    kind, _ = GRIPPERS[gripper_kind]
-    flange = spec.site(f"{robot.name}/flange")
-    if flange is None:
-        raise ModelError(f"models/{robot.model}: the robot has no 'flange' site")
-    gripper = device_spec(kind)
-    for body in gripper.bodies:
-        body.gravcomp = 1.0   # the arm's servos carry the tool through actuator gravity compensation
-    spec.attach(gripper, prefix=f"{robot.name}/g/", site=flange)
 
 
 def _add_pallet(spec: mujoco.MjSpec, pal: PalletSpec, scenario: Scenario) -> None:
@@ -259,7 +284,9 @@ def check_footprints(scenario: Scenario) -> None:
     square = np.array([[-h, -h], [h, -h], [h, h], [-h, h]])
     several = bool(scenario.robots)
     pedestals: list[tuple[str, np.ndarray]] = []
-    for k, rb in enumerate(scenario.all_robots):
+    if scenario.mobile:     # the robot rides the track: its footprint is the track's
+        pedestals.append((f"rail {scenario.rail.name}", rail_footprint(scenario.rail)))
+    for k, rb in enumerate(() if scenario.mobile else scenario.all_robots):
         mine = square + np.asarray(rb.base_xyz[:2])
         key = f"robots[{k}].base_xyz" if several else "robot.base_xyz"
         _clear_on_the_floor(file, key, f"robot {rb.name}'s pedestal", rb.base_xyz, 0.0, mine,
@@ -283,6 +310,15 @@ def check_footprints(scenario: Scenario) -> None:
                                 f"{list(scenario.safety.fence_centre_xy)}); expected it clear of "
                                 "the fence line")
         others.append((f"machine {mc.name}", mine))
+
+
+def rail_footprint(rail: RailSpec) -> np.ndarray:
+    """World (x, y) corners of the floor the track and its carriage cover over the travel."""
+    h = CARRIAGE_HALF_XY_M
+    lo, hi = -max(BEAM_OVERRUN_M, h), rail.length_m + max(BEAM_OVERRUN_M, h)
+    local = np.array([[lo, -h], [hi, -h], [hi, h], [lo, h]])
+    c, s = np.cos(np.radians(rail.yaw_deg)), np.sin(np.radians(rail.yaw_deg))
+    return local @ np.array([[c, s], [-s, c]]) + np.asarray(rail.start_xy, dtype=float)
 
 
 def _across_fence(scenario: Scenario, corners: np.ndarray) -> bool:

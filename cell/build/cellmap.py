@@ -68,6 +68,18 @@ class RobotMap:
 
 
 @dataclass(frozen=True)
+class RailMap:
+    """Ids of one floor track: its slide joint, servo, sensors and carriage (cell.devices.rail)."""
+    name: str
+    qpos_adr: int
+    act: int
+    pos_adr: int
+    vel_adr: int
+    carriage_body: int
+    travel_m: tuple[float, float]
+
+
+@dataclass(frozen=True)
 class PalletMap:
     """Ids of one output pallet: its slot sites, row-major."""
     name: str
@@ -109,6 +121,7 @@ class CellMap:
     home_q: np.ndarray = field(default_factory=lambda: np.zeros(6))
     robots: tuple[RobotMap, ...] = ()
     pallets: tuple[PalletMap, ...] = ()
+    rails: tuple[RailMap, ...] = ()   # the floor track of a mobile cell (its joint is the robot's first)
 
     def robot(self, name: str) -> RobotMap:
         """The robot called `name`."""
@@ -209,8 +222,9 @@ def map_cell(model: mujoco.MjModel, scenario: Scenario) -> CellMap:
     n_parts = part_pool_size(scenario)
     part_bodies = np.array([_id(model, B, f"part{i}") for i in range(n_parts)])
     part_joints = [_id(model, J, f"part{i}") for i in range(n_parts)]
-    robots = tuple(_robot_map(model, rb.name, rb.kind, scenario.gripper.kind, n_parts)
+    robots = tuple(_robot_map(model, rb.name, rb.kind, scenario.gripper.kind, n_parts, rb.rail)
                    for rb in scenario.all_robots)
+    rails = (_rail_map(model, scenario.rail.name),) if scenario.mobile else ()
     machines = tuple(_machine_map(model, mc.name) for mc in scenario.all_machines)
     pallets = tuple(PalletMap(p.name, np.array([_id(model, S, f"{p.name}/slot{k}")
                                                 for k in range(p.rows * p.cols)]))
@@ -240,14 +254,32 @@ def map_cell(model: mujoco.MjModel, scenario: Scenario) -> CellMap:
         home_q=np.concatenate([rm.home_q for rm in robots]),
         robots=robots,
         pallets=pallets,
+        rails=rails,
     )
 
 
-def _robot_map(model: mujoco.MjModel, r: str, kind: str, gripper: str, n_parts: int) -> RobotMap:
-    """The ids of robot `r` (its model's names under `<r>/`) and of its gripper (`<r>/g/`)."""
+def _rail_map(model: mujoco.MjModel, rail: str) -> RailMap:
+    """The ids of floor track `rail` (its model's names under `<rail>/`)."""
+    J, B, A = mujoco.mjtObj.mjOBJ_JOINT, mujoco.mjtObj.mjOBJ_BODY, mujoco.mjtObj.mjOBJ_ACTUATOR
+    joint = _id(model, J, f"{rail}/track")
+    lo, hi = model.jnt_range[joint]
+    return RailMap(name=rail, qpos_adr=int(model.jnt_qposadr[joint]),
+                   act=_id(model, A, f"{rail}/track"),
+                   pos_adr=_sensor_adr(model, f"{rail}/track_pos"),
+                   vel_adr=_sensor_adr(model, f"{rail}/track_vel"),
+                   carriage_body=_id(model, B, f"{rail}/carriage"), travel_m=(float(lo), float(hi)))
+
+
+def _robot_map(model: mujoco.MjModel, r: str, kind: str, gripper: str, n_parts: int,
+               rail: str = "") -> RobotMap:
+    """The ids of robot `r` (its model's names under `<r>/`) and of its gripper (`<r>/g/`).
+
+    A robot on floor track `rail` has the track as its first joint (the seventh axis, its
+    servo the first actuator) and the carriage with everything on it as its bodies."""
     J, B, S, A = (mujoco.mjtObj.mjOBJ_JOINT, mujoco.mjtObj.mjOBJ_BODY, mujoco.mjtObj.mjOBJ_SITE,
                   mujoco.mjtObj.mjOBJ_ACTUATOR)
-    joints = [_id(model, J, f"{r}/joint{i}") for i in range(1, 7)]
+    track = [f"{rail}/track"] if rail else []
+    joints = [_id(model, J, name) for name in track + [f"{r}/joint{i}" for i in range(1, 7)]]
     _, tool_names = GRIPPERS[gripper]
     palm = _id(model, B, f"{r}/g/gripper")
     gripper_bodies = _subtree(model, palm)
@@ -255,12 +287,14 @@ def _robot_map(model: mujoco.MjModel, r: str, kind: str, gripper: str, n_parts: 
              for tool, names in tool_names.items()}
     key = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_KEY, f"{r}/home")
     qadr = model.jnt_qposadr[joints].copy()
+    root = f"{rail}/carriage" if rail else f"{r}/{kind}"
     return RobotMap(
         name=r, qpos=qadr, dof=model.jnt_dofadr[joints].copy(),
-        act=np.array([_id(model, A, f"{r}/act{i}") for i in range(1, 7)]),
-        bodies=_subtree(model, _id(model, B, f"{r}/{kind}")),
+        act=np.array([_id(model, A, name)
+                      for name in track + [f"{r}/act{i}" for i in range(1, 7)]]),
+        bodies=_subtree(model, _id(model, B, root)),
         tcp_site=_id(model, S, f"{r}/tcp"), flange_site=_id(model, S, f"{r}/flange"),
-        tools=tools, home_q=(model.key_qpos[key][qadr].copy() if key >= 0 else np.zeros(6)))
+        tools=tools, home_q=(model.key_qpos[key][qadr].copy() if key >= 0 else np.zeros(len(joints))))
 
 
 def _machine_map(model: mujoco.MjModel, mc: str) -> MachineMap:

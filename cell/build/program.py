@@ -23,6 +23,7 @@ from cell.build.frames import pose, rot_x, rot_z
 from cell.errors import ScenarioError, UnreachableError
 from cell.kinematics import DHRobot
 from cell.kinematics.robot_kinds import kind_robot, kind_spec
+from cell.kinematics.track import TrackRobot
 from cell.kinematics.work_volume import reach_text
 from cell.scenario import Scenario
 from controllers.robot_jobs import Job, Move
@@ -77,13 +78,15 @@ def cell_home(scenario: Scenario, cmap: CellMap) -> np.ndarray:
     """Home in the cell: the scenario's `robot.home_deg`, else the model's home keyframe turned
     about J1 by `robot.home_yaw_deg` (away from the stations, so home is clear of every device)."""
     prismatic = np.array(kind_spec(scenario.robot.kind).prismatic)
+    track = [scenario.rail.home_m] if scenario.mobile else []   # a robot on a floor track
     if scenario.robot.home_deg:
         values = np.array(scenario.robot.home_deg, dtype=float)
-        return np.where(prismatic, values / 1000.0, np.radians(values))   # mm for a slide
-    q = cmap.home_q.copy()
+        return np.concatenate([track, np.where(prismatic, values / 1000.0,   # mm for a slide
+                                               np.radians(values))])
+    q = cmap.home_q[len(track):].copy()
     if not prismatic[0]:     # J1 turns about the vertical (not a gantry's X slide)
         q[0] = np.radians(scenario.robot.home_yaw_deg)
-    return q
+    return np.concatenate([track, q])
 
 
 def robot_base(cmap: CellMap, data: mujoco.MjData, robot_name: str,
@@ -108,6 +111,10 @@ def build_program(scenario: Scenario, cmap: CellMap) -> Program:
     tools = {name: np.linalg.inv(world_T_flange) @ site_pose(data, t.tcp_site)
              for name, t in cmap.tools.items()}
     robot = kind_robot(kind, world_T_mount=world_T_base, tool=tools["gA"])
+    if scenario.mobile:   # the arm on the floor track: the track is joint 1 of seven
+        rail = cmap.rails[0]
+        robot = TrackRobot.on_track(robot, data.xmat[rail.carriage_body].reshape(3, 3)[:, 0],
+                                    rail.travel_m, name=f"{kind}_on_{rail.name}")
     half = part_half_extents(scenario)
     # Where the TCP holds the part, above its centre: fingers grip it at mid-height, a vacuum cup
     # at its top face, pressed on by CUP_PRESS_M.
@@ -115,7 +122,9 @@ def build_program(scenario: Scenario, cmap: CellMap) -> Program:
     base_xy = world_T_base[:2, 3]
 
     def yaw_to(p: np.ndarray) -> float:
-        return float(np.arctan2(p[1] - base_xy[1], p[0] - base_xy[0]))
+        xy = base_xy if not isinstance(robot, TrackRobot) else \
+            robot.arm_at(robot.track_position(p)).base[:2, 3]   # from the station's track position
+        return float(np.arctan2(p[1] - xy[1], p[0] - xy[0]))
 
     points: dict[str, np.ndarray] = {"home": cell_home(scenario, cmap)}
     robot_key = scenario.robot_key(scenario.robot.name)
@@ -158,8 +167,10 @@ def build_program(scenario: Scenario, cmap: CellMap) -> Program:
 
     machines = [mmap.name for mmap in cmap.machines]
     ref = REF_POSTURE if kind == "arm6" else cmap.home_q   # the kind's taught posture
-    jobs = _teach(_jobs(scenario, len(cmap.slot_sites), machines), robot, tools, points, keys,
-                  scenario, ref)
+    jobs = _jobs(scenario, len(cmap.slot_sites), machines)
+    if scenario.mobile and not scenario.rail.coordinated:
+        jobs = _track_first(jobs)
+    jobs = _teach(jobs, robot, tools, points, keys, scenario, ref)
     zones = {mmap.name: _machine_zone(cmap, data, mmap.name) for mmap in cmap.machines}
     if len(scenario.all_robots) > 1:   # robots share the conveyor's pick: a zone of its own
         zones[scenario.conveyor.name] = conveyor_zone(data, cmap)
@@ -242,6 +253,20 @@ def _jobs(scenario: Scenario, n_slots: int, machines: list[str]) -> dict[str, Jo
     return {j.name: j for j in jobs}
 
 
+def _track_first(jobs: dict[str, Job]) -> dict[str, Job]:
+    """Each joint move of a robot on a track split in two: the track alone to the point's track
+    position, then the arm (rail.coordinated = false)."""
+    out = {}
+    for name, job in jobs.items():
+        moves: list[Move] = []
+        for mv in job.moves:
+            if mv.kind != "linear":
+                moves.append(Move("track", mv.point, mv.speed))
+            moves.append(mv)
+        out[name] = Job(job.name, tuple(moves), job.tool)
+    return out
+
+
 # Reference posture for teaching (rad, beside J1 facing the station): upper arm near vertical,
 # forearm forward, wrist straight; weights favour keeping the arm configuration (J1-J3) over the
 # wrist. This is the configuration data an industrial robot stores with a taught point.
@@ -285,9 +310,16 @@ def _teach(jobs: dict[str, Job], robot: DHRobot, tools: dict[str, np.ndarray],
 def _taught(r: DHRobot, target: np.ndarray, base: np.ndarray, scenario: Scenario, point: str,
             job: Job, keys: dict[str, str], near: np.ndarray | None = None,
             posture: np.ndarray = REF_POSTURE) -> np.ndarray:
-    p_base = np.linalg.inv(base) @ target[:, 3]
     ref = np.array(posture, dtype=float)
-    if not r.links[0].prismatic:      # J1 turned to face the point
+    weights = REF_WEIGHTS
+    if isinstance(r, TrackRobot):     # taught at the station's track position (a line: the start's)
+        s = float(near[0]) if near is not None else r.track_position(target[:3, 3])
+        p_base = np.linalg.inv(r.arm_at(s).base) @ target[:, 3]
+        ref = np.concatenate([[s], ref])
+        ref[1] = np.arctan2(p_base[1], p_base[0]) - r.links[1].offset
+        weights = np.concatenate([[1.0], REF_WEIGHTS])
+    elif not r.links[0].prismatic:      # J1 turned to face the point
+        p_base = np.linalg.inv(base) @ target[:, 3]
         ref[0] = np.arctan2(p_base[1], p_base[0]) - r.links[0].offset
     candidates, last_error = [], None
     for turn in (0.0, np.pi):
@@ -303,7 +335,7 @@ def _taught(r: DHRobot, target: np.ndarray, base: np.ndarray, scenario: Scenario
     if near is not None:
         cost = [float(np.sum((q - near) ** 2)) for q in candidates]
     else:
-        cost = [float(np.sum(REF_WEIGHTS * _wrap(q - ref) ** 2)) for q in candidates]
+        cost = [float(np.sum(weights * _wrap(q - ref) ** 2)) for q in candidates]
     return np.asarray(candidates[int(np.argmin(cost))], dtype=float)
 
 

@@ -17,6 +17,7 @@ from cell.build.payload import cell_payload_check
 from cell.build.program import Program, build_program
 from cell.build.safety_layout import WATCH_GROUPS, watch_groups
 from cell.compose.safety import CellSafety, build_safety
+from cell.devices.rail import RAIL_RATED_FORCE_N
 from cell.kinematics.robot_kinds import kind_spec
 from cell.compose.robots import RobotGroup
 from cell.scenario import RobotSpec, Scenario
@@ -103,10 +104,10 @@ def _robot_parts(scenario: Scenario, cmap: CellMap, rs: RobotSpec, zone: str) ->
     pallet = scenario.robot_pallet(rs)
     view = cmap.view(rs.name, tuple(mc.name for mc in machines), pallet.name)
     program = build_program(sub, view)
-    spec = kind_spec(rs.kind)
-    check = cell_payload_check(sub, view, program, spec.torque)
+    vmax, amax, torque = robot_limits(scenario, rs)
+    check = cell_payload_check(sub, view, program, torque)
     robot = RobotController(
-        rs.name, program.robot, spec.vmax * rs.joint_speed, spec.amax * rs.joint_accel,
+        rs.name, program.robot, vmax, amax,
         program.points, program.jobs, tools=program.tools, tcp_speed_mps=rs.tcp_speed_mps,
         tcp_accel_mps2=rs.tcp_accel_mps2, path_rate_hz=scenario.run.path_rate_hz, home="home",
         zones=program.zones, timeout_s=rs.job_timeout_s, q_initial=program.points["home"],
@@ -130,6 +131,20 @@ def _robot_parts(scenario: Scenario, cmap: CellMap, rs: RobotSpec, zone: str) ->
                                   robot_zones=(f"{rs.name}.in_zone.{mc.name}",))
                     for mc in machines]
     return _RobotParts(program, robot, cell_cfg, machine_cfgs, check)
+
+
+def robot_limits(scenario: Scenario, rs: RobotSpec) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Robot `rs`'s joint speed (rad/s or m/s) and acceleration limits of its moves, scaled by
+    its `joint_speed` and `joint_accel`, and its rated torques (N m, or N for a slide); a robot
+    on the floor track has the track first: `rail.speed_mps`, `rail.accel_mps2`, rated thrust."""
+    spec = kind_spec(rs.kind)
+    vmax, amax, torque = spec.vmax * rs.joint_speed, spec.amax * rs.joint_accel, spec.torque
+    if rs.rail:
+        rail = scenario.rail
+        vmax = np.concatenate([[rail.speed_mps], vmax])
+        amax = np.concatenate([[rail.accel_mps2], amax])
+        torque = np.concatenate([[RAIL_RATED_FORCE_N], torque])
+    return vmax, amax, torque
 
 
 def build_cell(scenario: Scenario, recorder=None) -> Cell:

@@ -100,6 +100,7 @@ def _validate(data: dict[str, Any], file: str, source: str) -> Scenario:
     scenario = _with_machines(scenario, data, file)
     scenario = _with_pallets(scenario, data, file)
     scenario = _with_robots(scenario, data, file)
+    scenario = _with_rail(scenario, data, file)
     return dataclasses.replace(scenario, source=source)
 
 
@@ -180,6 +181,53 @@ def _with_robots(scenario: Scenario, data: dict[str, Any], file: str) -> Scenari
                                 "it as one robot's pallet")
     return dataclasses.replace(scenario, robots=robots if "robots" in data else (),
                                robot=robots[0])
+
+
+def _with_rail(scenario: Scenario, data: dict[str, Any], file: str) -> Scenario:
+    """layout = mobile: one arm6 on the carriage of `[rail]` (its base above the track start at
+    the carriage height, no pedestal), no safety devices (they are laid out around a fixed base:
+    refused rather than left with a gap along the track); `[rail]` only with that layout."""
+    if not scenario.mobile:
+        if "rail" in data:
+            raise ScenarioError(f"{file}: rail: a floor track belongs to layout = \"mobile\"; "
+                                f"expected no [rail] table with layout = \"{scenario.layout}\"")
+        for k, rb in enumerate(scenario.all_robots):
+            if rb.rail:
+                key = f"robots[{k}]" if scenario.robots else "robot"
+                raise ScenarioError(f"{file}: {key}.rail: a robot on a floor track needs "
+                                    "layout = \"mobile\" and a [rail] table; expected no rail")
+        return scenario
+    if "rail" not in data:
+        raise ScenarioError(f"{file}: rail: expected a [rail] table (the floor track the robot "
+                            "stands on) with layout = \"mobile\"")
+    rail, robot = scenario.rail, scenario.robot
+    key = "robots[0]" if scenario.robots else "robot"
+    raw = data["robots"][0] if scenario.robots else data.get("robot", {})
+    if len(scenario.all_robots) > 1:
+        raise ScenarioError(f"{file}: robots: the mobile layout has one robot on the track; "
+                            f"expected one [[robots]] table, got {len(scenario.all_robots)}")
+    if scenario.safety.enabled:
+        raise ScenarioError(f"{file}: safety.enabled: the safety devices are laid out around a "
+                            "robot on a fixed base, not along a floor track; expected false with "
+                            "layout = \"mobile\"")
+    if robot.kind != "arm6":
+        raise ScenarioError(f"{file}: {key}.kind: expected arm6 on the floor track (its IK is "
+                            f"solved at each track position), got '{robot.kind}'")
+    if "base_xyz" in raw or "pedestal" in raw:
+        what = "base_xyz" if "base_xyz" in raw else "pedestal"
+        raise ScenarioError(f"{file}: {key}.{what}: the robot stands on the carriage of rail "
+                            f"'{rail.name}' (rail.start_xy, rail.carriage_height_m); expected no "
+                            f"{what} with layout = \"mobile\"")
+    if robot.rail and robot.rail != rail.name:
+        raise ScenarioError(f"{file}: {key}.rail: expected '{rail.name}' (the cell's [rail]), "
+                            f"got '{robot.rail}'")
+    if rail.home_m > rail.length_m:
+        raise ScenarioError(f"{file}: rail.home_m: expected a track position in [0, "
+                            f"{rail.length_m:g}] m (rail.length_m), got {rail.home_m:g}")
+    on_rail = dataclasses.replace(robot, rail=rail.name, pedestal=False,
+                                  base_xyz=(*rail.start_xy, rail.carriage_height_m))
+    return dataclasses.replace(scenario, robot=on_rail,
+                               robots=(on_rail,) if scenario.robots else ())
 
 
 def _robot_stations(scenario: Scenario, robot: Any, key: str, file: str) -> None:

@@ -57,6 +57,8 @@ class RobotSpec:
                                      "serves, by name (one robot: every machine)")
     pallet: str = spec("", doc="[[robots]]: the output pallet this robot places on, by name "
                        "(one robot: the cell's pallet)")
+    rail: str = spec("", doc="the floor track this robot stands on, by name (layout = mobile: "
+                     "the cell's [rail], set from it when not given)")
 
 
 @dataclass(frozen=True)
@@ -121,6 +123,23 @@ class PalletSpec:
 
 
 @dataclass(frozen=True)
+class RailSpec:
+    """`[rail]`: a floor track with a carriage the robot stands on (layout = mobile), the seventh
+    axis. Travel 0 puts the robot's base above `start_xy`; positive travel runs along `yaw_deg`."""
+    name: str = spec("tr1")
+    start_xy: tuple[float, ...] = spec((0.0, 0.0), length=2, doc="track start on the floor, m")
+    yaw_deg: float = spec(0.0, lo=-360.0, hi=360.0, doc="direction of travel")
+    length_m: float = spec(3.0, lo=0.5, hi=20.0, doc="travel of the carriage")
+    speed_mps: float = spec(1.0, lo=0.05, hi=3.0, doc="highest carriage speed")
+    accel_mps2: float = spec(2.0, lo=0.1, hi=10.0, doc="highest carriage acceleration")
+    carriage_height_m: float = spec(0.45, lo=0.15, hi=1.5,
+                                    doc="height of the robot's base (the carriage top) above the floor")
+    home_m: float = spec(0.0, lo=0.0, hi=20.0, doc="track position of home")
+    coordinated: bool = spec(True, doc="true: track and arm in one seven-axis joint move; "
+                             "false: the track travels first, then the arm moves")
+
+
+@dataclass(frozen=True)
 class FaultsSpec:
     """`[faults]`: how the cell controller detects faults and recovers from them."""
     grasp_timeout_s: float = spec(1.0, lo=0.05, hi=60.0, doc="close -> grasp sensed, else retry")
@@ -136,7 +155,8 @@ class Scenario:
     """A whole cell: what is in it, where, and how it is run."""
     name: str = spec("cell")
     description: str = spec("")
-    layout: str = spec("robot_centred", choices=("robot_centred",))
+    layout: str = spec("robot_centred", choices=("robot_centred", "mobile"),
+                       doc="robot_centred: the robot on a pedestal; mobile: on the floor track [rail]")
     run: RunSpec = spec(factory=RunSpec)
     robot: RobotSpec = spec(factory=RobotSpec)
     gripper: GripperSpec = spec(factory=GripperSpec)
@@ -152,6 +172,7 @@ class Scenario:
     pallets: tuple[PalletSpec, ...] = spec(
         (), doc="[[pallets]]: the output pallets, when more than one (one per robot)")
     safety: SafetySpec = spec(factory=SafetySpec)
+    rail: RailSpec = spec(factory=RailSpec, doc="[rail]: the floor track of a mobile cell")
     events: tuple[EventSpec, ...] = spec((), doc="[[events]]: operator, e-stop, reset, faults")
     faults: FaultsSpec = spec(factory=FaultsSpec)
     source: str = spec("", doc="the file it was loaded from (set by the loader)")
@@ -160,6 +181,11 @@ class Scenario:
     def all_machines(self) -> tuple[MachineSpec, ...]:
         """The cell's machining centres in scenario order: `[[machines]]`, else the one `[machine]`."""
         return self.machines or (self.machine,)
+
+    @property
+    def mobile(self) -> bool:
+        """Whether the robot stands on the floor track `rail` (layout = mobile)."""
+        return self.layout == "mobile"
 
     @property
     def all_robots(self) -> tuple[RobotSpec, ...]:
