@@ -82,3 +82,13 @@ def robot_signals(robot: str, zones: tuple[str, ...] = ()) -> tuple[SignalDecl, 
         SignalDecl(f"{p}.fault_reason", "INT", "", "why the robot faulted"),
         SignalDecl(f"{p}.at_home", "DI", False, "measured joints at the home point"),
     ) + tuple(SignalDecl(f"{p}.in_zone.{z}", "DI", False, f"robot inside zone {z}") for z in zones)
+
+
+def rail_signals(rail: str, stations: tuple[str, ...] = ()) -> tuple[SignalDecl, ...]:
+    """A floor track: carriage moving, in position at its setpoint, one zone per station."""
+    return ((SignalDecl(f"{rail}.moving", "DI", False, "carriage moving (speed above 1 mm/s)"),
+             SignalDecl(f"{rail}.in_position", "DI", False,
+                        "carriage still within 1 mm of its servo setpoint"))
+            + tuple(SignalDecl(f"{rail}.zone.{st}", "DI", False,
+                               f"carriage in the track segment of station {st}")
+                    for st in stations))

@@ -178,6 +178,27 @@ def build_program(scenario: Scenario, cmap: CellMap) -> Program:
     return Program(robot=robot, tools=tools, points=points, jobs=jobs, zones=zones)
 
 
+def track_stations(program: Program, cmap: CellMap,
+                   conveyor: str) -> dict[str, tuple[float, float]]:
+    """Each station's segment (lo, hi) of track positions, m, from its taught points: every
+    machine, the conveyor's pick and the pallet's slots (empty for a robot on a fixed base)."""
+    robot = program.robot
+    if not isinstance(robot, TrackRobot):
+        return {}
+    n = len(cmap.machines)
+
+    def span(names: list[str]) -> tuple[float, float]:
+        s = [robot.track_position(program.points[p][:3, 3]) for p in names]
+        return min(s), max(s)
+
+    out = {mm.name: span([machine_job(p, mm.name, n) for p in ("mc_fixture", "mc_approach")])
+           for mm in cmap.machines}
+    out[conveyor] = span(["pick"])
+    for pm in cmap.pallets:
+        out[pm.name] = span([f"slot{k}" for k in range(len(cmap.slot_sites))])
+    return out
+
+
 def _check_approaches_clear(scenario: Scenario, cmap: CellMap, points: dict[str, np.ndarray],
                             zones: dict[str, tuple[np.ndarray, np.ndarray]]) -> None:
     """Each machine's approach point must be outside every machine's robot zone: the robot waits

@@ -14,7 +14,7 @@ import numpy as np
 
 from cell.build.cellmap import CellMap, compile_cell
 from cell.build.payload import cell_payload_check
-from cell.build.program import Program, build_program
+from cell.build.program import Program, build_program, track_stations
 from cell.build.safety_layout import WATCH_GROUPS, watch_groups
 from cell.compose.safety import CellSafety, build_safety
 from cell.devices.rail import RAIL_RATED_FORCE_N
@@ -163,8 +163,11 @@ def build_cell(scenario: Scenario, recorder=None) -> Cell:
         if len(robots) > 1 else None
     parts = [_robot_parts(scenario, cmap, rs, zone.name if zone else "") for rs in robots]
     first = parts[0]
+    stations = {rm.name: track_stations(first.program, cmap, scenario.conveyor.name)
+                for rm in cmap.rails}
     plant = Plant(cmap, scenario, log,
-                  home_q=np.concatenate([p.program.points["home"] for p in parts]))
+                  home_q=np.concatenate([p.program.points["home"] for p in parts]),
+                  rail_stations=stations)
     controllers = build_controllers([p.cell for p in parts],
                                     [mc for p in parts for mc in p.machines],
                                     zones=[zone] if zone else [])

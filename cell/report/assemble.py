@@ -5,7 +5,7 @@ times, throughput: cell.report.production), the controllers (utilization, waits 
 the analytic estimate (cell.analytic), the simulation (contacts, timing, signal changes), the
 timeline (cell.timeline), the safety devices (`CellSafety.report`, or
 `cell.sim.safety_io.disabled_safety_section` for a cell without them) and the fault supervision
-(cell.fault_report), each robot's share (`robots`). Every key is always present, whatever the cell holds; `schema.json` in
+(cell.fault_report), each robot's share (`robots`), the floor track's (`mobile`). Every key is always present, whatever the cell holds; `schema.json` in
 this package is the JSON Schema of the result. The keys are a contract users script against:
 extend them, never rename or drop them.
 """
@@ -18,6 +18,7 @@ from cell.analytic import analytic_cycle
 from cell.fault_report import faults_section
 from cell.halt import halt_section
 from cell.payload_report import payload_section
+from cell.report.mobile import mobile_section
 from cell.report.production import production_section, scrapped_parts
 from cell.sim.parts import Ledger
 from cell.sim.safety_io import disabled_safety_section
@@ -100,14 +101,16 @@ def make_report(cell: Any, wall_time_s: float) -> dict[str, Any]:
     ledger = cell.plant.ledger
     analytic, breakdown = analytic_cycle(cell)
     events = sorted(cell.events, key=lambda e: e["t"])
+    timeline = timeline_intervals(cell)
     extra = {**_simulation_section(cell),
-             "timeline": timeline_intervals(cell),
+             "timeline": timeline,
              "safety": safety_section(cell, sim_t, ledger.counts()["parts_completed"]),
              "faults": faults_section(cell),
              "payload": _payload(cell.robot, cell.payload_check),
              "robots": robots_section(cell),
              "halt": halt_section(cell),
-             "devices": {b.name: b.report(sim_t) for b in cell.plant.blocks}}
+             "devices": {b.name: b.report(sim_t) for b in cell.plant.blocks},
+             "mobile": mobile_section(cell, timeline)}
     return build_report(scenario=cell.scenario.name, ledger=ledger, sim_time_s=sim_t,
                         wall_time_s=wall_time_s, utilization=cell.controllers.utilization(sim_t),
                         interlock_waits_s=cell.controllers.interlock_waits_s(),

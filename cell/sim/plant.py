@@ -25,6 +25,7 @@ from cell.sim.blocks.conveyor import ConveyorIO
 from cell.sim.blocks.gripper import GripperIO
 from cell.sim.blocks.machine import LAMP_RGBA, SPINDLE_RUNNING_RAD_S, MachineIO
 from cell.sim.blocks.pallet import PalletIO
+from cell.sim.blocks.rail import RailIO
 from cell.sim.part_flow import FLOOR_Z_M, PartFlow
 from cell.sim.parts import FINISHED, IN_PROCESS, ArrivalSchedule, Ledger, Part
 
@@ -57,7 +58,8 @@ class Names:
 class Plant(PartFlow):
     """MuJoCo side of the cell; see the module docstring."""
 
-    def __init__(self, cmap: CellMap, scenario: Scenario, log=None, home_q=None) -> None:
+    def __init__(self, cmap: CellMap, scenario: Scenario, log=None, home_q=None,
+                 rail_stations: dict[str, dict[str, tuple[float, float]]] | None = None) -> None:
         self.cmap = cmap
         self.m = cmap.model
         self.d = mujoco.MjData(self.m)
@@ -100,9 +102,12 @@ class Plant(PartFlow):
                                                         cmap.part_geoms,
                                                         scenario.gripper.close_time_s, self)
                          for rm in cmap.robots for name, tool in rm.tools.items()}
+        # The floor track of a mobile cell, with its stations' segments (cell.build.program).
+        self.rails = [RailIO(rm, m, d, self.frame, (rail_stations or {}).get(rm.name, {}))
+                      for rm in cmap.rails]
         # Every device block in composition order: the order they read, write and report in.
         self.blocks: list[DeviceIO] = [self.conveyor, *self.machines, *self.pallets,
-                                       *self.grippers.values()]
+                                       *self.grippers.values(), *self.rails]
         self.reset()
 
     # ------------------------------------------------------------------ set-up
