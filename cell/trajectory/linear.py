@@ -2,7 +2,9 @@
 
 Path point at parameter sigma in [0, 1] (world frame):
     p(sigma) = p0 + sigma (p1 - p0),   R(sigma) = R0 exp(sigma [w]x),  w = log(R0^T R1)
-(the rotation about one fixed axis, which is quaternion slerp). sigma(t) is a trapezoid limited
+(the rotation about one fixed axis, which is quaternion slerp). A chain of more than six joints
+(a robot on a floor track) keeps still the joints its IK holds along the line.
+sigma(t) is a trapezoid limited
 by the TCP speed and acceleration and by the rotation speed and acceleration. At each path point
 (the path-update rate) the joint target is the closed-form IK solution nearest the previous point,
 the joint velocity is J^-1 [v; w], and consecutive points are joined by the notes' cubics with
@@ -61,6 +63,20 @@ def _ik_near(robot: DHRobot, T: np.ndarray, q_near: np.ndarray, where: str) -> n
     if not sols:
         raise UnreachableError(f"straight-line move: {where} is outside the joint limits")
     return np.asarray(sols[0], dtype=float)
+
+
+def _hold_still_joints(robot: DHRobot, q: np.ndarray, qd: np.ndarray, xdot_unit: np.ndarray,
+                       sigma_dot: np.ndarray) -> None:
+    """Joint rates of a redundant chain (n > 6) along the line from the joints its IK moves:
+    a joint the IK holds at one value (a floor track during a line) gets rate 0, so the spline
+    through the points keeps it still, instead of the least-squares share of the motion."""
+    free = ~np.all(q == q[0], axis=0)
+    if free.all():
+        return
+    for k in range(q.shape[0]):
+        J = robot.jacobian(q[k])[:, free]
+        qd[k] = 0.0
+        qd[k, free] = np.linalg.lstsq(J, xdot_unit * sigma_dot[k], rcond=None)[0]
 
 
 def linear_move(robot: DHRobot, q0: object, world_T_goal: object, tcp_speed_mps: float,
@@ -135,6 +151,8 @@ def linear_move(robot: DHRobot, q0: object, world_T_goal: object, tcp_speed_mps:
                 else np.linalg.lstsq(J, xdot_unit * sigma_dot[k], rcond=None)[0]
         except np.linalg.LinAlgError as exc:
             raise SingularityError(f"straight-line move: singular Jacobian at {where}") from exc
+    if robot.n > 6:
+        _hold_still_joints(robot, q, qd, xdot_unit, sigma_dot)
     slow = 1.0
     if vlim is not None:
         slow = max(slow, float(np.max(np.abs(qd) / vlim)))
