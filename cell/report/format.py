@@ -78,6 +78,19 @@ def format_report(r: dict[str, Any]) -> str:
             continue
         con.print(f"{key}: " + ", ".join(f"{k} {_value(v)}" for k, v in section.items()
                                          if k != "enabled" and not isinstance(v, (list, dict))))
+    mobile = r.get("mobile") or {}
+    if mobile.get("rail"):   # a robot on a floor track
+        waits = mobile["machine_wait_for_robot_s"]
+        con.print(f"mobile: rail {mobile['rail']}, travel {_fmt(mobile['travel_time_s'], ' s')} "
+                  f"({_fmt(mobile['travel_share'], digits=3)} of the run, "
+                  f"{mobile['track_moves']} moves, {_fmt(mobile['track_distance_m'], ' m')}); "
+                  "machines waiting for the robot "
+                  + ", ".join(f"{k} {v:.1f} s" for k, v in waits.items()))
+        con.print(f"machine interference: Tm {_fmt(mobile['automatic_time_s'], ' s')}, "
+                  f"Ts {_fmt(mobile['service_time_s'], ' s')}, "
+                  f"Tr {_fmt(mobile['repositioning_time_s'], ' s')}: n = (Tm + Ts) / (Ts + Tr) "
+                  f"= {_fmt(mobile['interference_n'])} machines for {mobile['machines']} here "
+                  "(the simulated optimum: python bench/mobile_machines.py)")
     con.print(f"simulated {r['sim_time_s']:.1f} s in {r['wall_time_s']:.1f} s wall "
               f"(real-time factor {_fmt(r['realtime_factor'], digits=1)})")
     return buf.getvalue().rstrip()
