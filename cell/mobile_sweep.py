@@ -114,7 +114,8 @@ def format_rows(rows: list[dict[str, Any]]) -> str:
 
 
 def draw(rows: list[dict[str, Any]], png: str | Path, title: str = "") -> Path:
-    """Throughput and busy shares over the number of machines, the optimum and the estimate."""
+    """Throughput and busy shares over the number of machines, the simulated optimum and the
+    interference estimate from the times measured in the optimum's run."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -134,11 +135,10 @@ def draw(rows: list[dict[str, Any]], png: str | Path, title: str = "") -> Path:
     ax2.set_ylabel("busy share")
     best = simulated_optimum(rows)
     ax.axvline(best, color="grey", ls=":", label=f"simulated optimum: {best}")
-    estimates = [r["interference_n"] for r in rows if r["interference_n"] is not None]
-    if estimates:
-        n_est = estimates[-1]
+    n_est = next(r["interference_n"] for r in rows if r["machines"] == best)
+    if n_est is not None:   # the estimate from the times measured in the optimum's own run
         ax.axvline(n_est, color="tab:purple", ls="-.",
-                   label=f"(Tm + Ts) / (Ts + Tr) = {n_est:.2f}")
+                   label=f"(Tm + Ts) / (Ts + Tr) = {n_est:.2f} (run with {best})")
     lines = ax.get_legend_handles_labels()
     lines2 = ax2.get_legend_handles_labels()
     ax.legend(lines[0] + lines2[0], lines[1] + lines2[1], loc="lower right", fontsize=8)
