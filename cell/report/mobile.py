@@ -8,9 +8,10 @@ spends Tr per machine cycle elsewhere (repositioning: travel on the track, pick,
 keeps the machines busy while n (Ts + Tr) <= Tm + Ts, so the ideal number of machines is
     n = (Tm + Ts) / (Ts + Tr).
 Measured here: Tm = machine busy time per machining cycle (door travel, clamping, spindle: the
-machine's own states counted busy), Ts = robot time in the sequence's service states (at the
-machine, from reaching into it to the cycle start) per load, Tr = the rest of the robot's busy
-time per load. A machine waits for the robot whenever it is neither busy nor being served.
+machine's own states counted busy), Ts = robot time in the sequence's service states (unload and
+load, up to the cycle start) with the carriage at that machine (`<rail>.zone.<machine>`: the
+travel to it is not service) per load, Tr = the rest of the robot's busy time per load. A
+machine waits for the robot whenever it is neither busy nor being served.
 A cell without a floor track reports the section with None and empty values.
 """
 
@@ -80,6 +81,29 @@ def _machine_cycles(timeline: list[dict[str, Any]],
     return busy, cycles
 
 
+def _zone_spans(cell: Any, rail: str, machines: list[str]) -> dict[str, list[tuple[float, float]]]:
+    """Per machine the spans (t0, t1) the carriage was in its track segment (`<rail>.zone.<mc>`)."""
+    names = {f"{rail}.zone.{mc}": mc for mc in machines}
+    spans: dict[str, list[tuple[float, float]]] = {mc: [] for mc in machines}
+    since: dict[str, float] = {}
+    for t, name, value in cell.image.changes:
+        mc = names.get(name)
+        if mc is None:
+            continue
+        if value and mc not in since:
+            since[mc] = float(t)
+        elif not value and mc in since:
+            spans[mc].append((since.pop(mc), float(t)))
+    for mc, t0 in since.items():
+        spans[mc].append((t0, float(cell.sim.t)))
+    return spans
+
+
+def _overlap(t0: float, t1: float, spans: list[tuple[float, float]]) -> float:
+    """How long [t0, t1] lies inside the spans, s."""
+    return sum(max(0.0, min(t1, b) - max(t0, a)) for a, b in spans)
+
+
 def mobile_section(cell: Any, timeline: list[dict[str, Any]]) -> dict[str, Any]:
     """The section for a run of `cell` (cell.compose.cell.Cell) with its `timeline` intervals."""
     scenario = cell.scenario
@@ -89,6 +113,7 @@ def mobile_section(cell: Any, timeline: list[dict[str, Any]]) -> dict[str, Any]:
     rail = cell.plant.rails[0]
     cc = next(iter(cell.controllers.of_type(CellController)))
     marks = _targets(cell, cc)
+    at_machine = _zone_spans(cell, rail.name, machines)
     busy, cycles = _machine_cycles(timeline, machines)
     idle = {mc: 0.0 for mc in machines}
     service = {mc: 0.0 for mc in machines}
@@ -99,8 +124,9 @@ def mobile_section(cell: Any, timeline: list[dict[str, Any]]) -> dict[str, Any]:
             idle[iv["lane"]] += dt
         elif iv["role"] == "robot" and iv["category"] == "busy":
             robot_busy += dt
-            if iv["state"] in SERVICE_STATES:
-                service[_target_at(marks, iv["t0"])] += dt
+            if iv["state"] in SERVICE_STATES:   # at the machine: the carriage in its segment
+                mc = _target_at(marks, iv["t0"])
+                service[mc] += _overlap(iv["t0"], iv["t1"], at_machine[mc])
     n_cycles = sum(cycles.values())
     loads = cc.loads
     sim_t = float(cell.sim.t)
