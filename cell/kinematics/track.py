@@ -21,6 +21,9 @@ from numpy.typing import ArrayLike, NDArray
 
 from cell.kinematics.dh import DHLink, DHRobot
 
+# Arms kept per track position (more than a program's stations and pallet slots).
+ARM_CACHE_SIZE = 256
+
 
 def track_link() -> DHLink:
     """The track's prismatic DH link: A_0(s) = Tz(s) Rx(pi/2), so the travel (z of frame 0) is
@@ -46,6 +49,7 @@ class TrackRobot(DHRobot):
             raise ValueError(f"{name}: a track robot is a prismatic track link and six arm links")
         self._arm = DHRobot(self.links[1:], self.base @ self.links[0].transform(0.0), self.tool,
                             None if self.qlim is None else self.qlim[1:], name)
+        self._arms: dict[float, DHRobot] = {}
 
     @classmethod
     def on_track(cls, arm: DHRobot, travel_dir: ArrayLike, travel_m: tuple[float, float],
@@ -80,10 +84,17 @@ class TrackRobot(DHRobot):
         return self.base[:3, 2].copy()
 
     def arm_at(self, s: float) -> DHRobot:
-        """The six-joint arm with its base at track position `s` (m)."""
-        arm = self._arm
-        return DHRobot(arm.links, self.base @ self.links[0].transform(s), self.tool, arm.qlim,
-                       self.name)
+        """The six-joint arm with its base at track position `s` (m); kept per position (a
+        program's stations are a few track positions, and a line holds one: the arm's IK
+        constants are then derived once)."""
+        arm = self._arms.get(s)
+        if arm is None:
+            if len(self._arms) >= ARM_CACHE_SIZE:
+                self._arms.pop(next(iter(self._arms)))
+            arm = DHRobot(self._arm.links, self.base @ self.links[0].transform(s), self.tool,
+                          self._arm.qlim, self.name)
+            self._arms[s] = arm
+        return arm
 
     def track_position(self, p_world: ArrayLike) -> float:
         """The track position (m) whose base is nearest the point `p_world`: its projection on
