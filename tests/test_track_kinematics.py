@@ -120,3 +120,17 @@ def test_track_position_is_the_projection_clipped_to_the_travel() -> None:
     assert robot.track_position(start + [1.2, 0.7, 0.3]) == pytest.approx(1.2)
     assert robot.track_position(start + [-0.5, 0.0, 0.0]) == 0.0
     assert robot.track_position(start + [9.0, 0.0, 0.0]) == 2.5
+
+
+@pytest.mark.parametrize("rail_yaw, arm_yaw", LAYOUTS)
+def test_mount_at_is_the_arm_base_body_on_the_carriage(rail_yaw: float, arm_yaw: float) -> None:
+    model, data, robot, qadr, _, _ = _model(rail_yaw, arm_yaw)
+    q = np.zeros(robot.n)
+    q[0] = 1.7
+    data.qpos[qadr] = q
+    mujoco.mj_kinematics(model, data)
+    body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "r1/arm6")
+    world_T_body = np.eye(4)
+    world_T_body[:3, :3] = data.xmat[body].reshape(3, 3)
+    world_T_body[:3, 3] = data.xpos[body]
+    np.testing.assert_allclose(robot.mount_at(1.7, 0.0), world_T_body, atol=1e-12)

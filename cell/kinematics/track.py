@@ -96,6 +96,11 @@ class TrackRobot(DHRobot):
             self._arms[s] = arm
         return arm
 
+    def mount_at(self, s: float, j1_offset: float) -> NDArray[np.float64]:
+        """world_T_frame0 of the arm itself (as it stands on the carriage, J1's own offset
+        `j1_offset`) at track position `s`: frame 1 turned back by the offset taken into J1."""
+        return self.arm_at(s).base @ rz(self.links[1].offset - j1_offset)
+
     def track_position(self, p_world: ArrayLike) -> float:
         """The track position (m) whose base is nearest the point `p_world`: its projection on
         the travel, clipped to the travel limits (the station beside the carriage)."""

@@ -32,6 +32,7 @@ import rerun as rr
 
 from cell.errors import RecordingError
 from cell.kinematics.robot_kinds import kind_spec
+from cell.kinematics.track import TrackRobot
 from cell.recording.recorder import DEFAULT_RATE_HZ, Recorder
 from cell.report import cycle_times
 from cell.scenario import Scenario
@@ -162,7 +163,12 @@ class CellRecorder:
         # Each robot's work volume (envelope of its wrist centre) in world coordinates.
         programs = getattr(cell, "programs", None) or [cell.program]
         for rs, program in zip(self.scenario.all_robots, programs):
-            world_T_mount = program.robot.base @ np.linalg.inv(kind_spec(rs.kind).mount_T_frame0)
+            spec = kind_spec(rs.kind)
+            base = program.robot.base
+            if isinstance(program.robot, TrackRobot):   # on a floor track: where it stands at home
+                base = program.robot.mount_at(float(program.points["home"][0]),
+                                              spec.links[0].offset)
+            world_T_mount = base @ np.linalg.inv(spec.mount_T_frame0)
             rec.log_static(work_volume_entity(rs.name), [envelope_archetype(rs.kind, world_T_mount)])
         self._all_rgba = model.geom_rgba
         self._rgba = np.array(model.geom_rgba[self._watched])
