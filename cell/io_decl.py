@@ -122,3 +122,13 @@ def safety_scanner_signals() -> tuple[SignalDecl, ...]:
 def drive_power_signals() -> tuple[SignalDecl, ...]:
     """The robot drives' safe torque off input, from the safety controller: True = powered."""
     return (SignalDecl("safety.power_on", "DO", True, "drive power (False: safe torque off)"),)
+
+
+def rail_signals(rail: str, stations: tuple[str, ...] = ()) -> tuple[SignalDecl, ...]:
+    """A floor track: carriage moving, in position at its setpoint, one zone per station."""
+    return ((SignalDecl(f"{rail}.moving", "DI", False, "carriage moving (speed above 1 mm/s)"),
+             SignalDecl(f"{rail}.in_position", "DI", False,
+                        "carriage still within 1 mm of its servo setpoint"))
+            + tuple(SignalDecl(f"{rail}.zone.{st}", "DI", False,
+                               f"carriage in the track segment of station {st}")
+                    for st in stations))
