@@ -14,7 +14,7 @@ import pytest
 from cell import backend, sweep
 from cell.cli import main
 from cell.compare import compare
-from tests.cli_helpers import one_line_error
+from cli_helpers import one_line_error
 
 PARTS = 1      # each run stops at its first finished part (it has a cycle time, from its release)
 TIMING = ("wall_time_s", "realtime_factor", "timing_s")   # wall-clock figures only

@@ -17,7 +17,7 @@ from cell.devices.fence import POST_SIDE_M
 from cell.floor_area import floor_rectangle
 from cell.runner import build_cell, run_scenario
 from cell.scenario import load
-from tests.cli_helpers import one_line_error
+from cli_helpers import one_line_error
 
 PARTS = 2          # each run stops at its second finished part: one steady cycle time
 ORDER = ["robot_centred_2mc", "robot_centred"]   # not alphabetical: the order given is kept

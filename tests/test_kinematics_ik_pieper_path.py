@@ -11,7 +11,7 @@ from cell.kinematics import pose_error
 from cell.kinematics.ik_pieper import ik_pieper
 from cell.kinematics.ik_pieper_path import ik_pieper_path, raw_branches
 from cell.kinematics.transforms import rotation_exp, rotation_log
-from tests.kinematics_cases import ROBOTS
+from kinematics_cases import ROBOTS
 
 PATHS = 12          # straight lines per robot and seed
 POINTS = 40         # path points per line

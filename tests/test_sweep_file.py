@@ -15,7 +15,7 @@ from cell.cli import main
 from cell.errors import ScenarioError
 from cell.paths import SCENARIOS_DIR
 from cell.sweep_file import read_sweep_file
-from tests.cli_helpers import one_line_error
+from cli_helpers import one_line_error
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "sweep_machining.toml"
 TIMING = ("wall_time_s", "realtime_factor")
