@@ -178,19 +178,8 @@ BAD_LAYOUTS = [
 
 @pytest.mark.parametrize("case,edits,words", BAD_LAYOUTS, ids=[c[0] for c in BAD_LAYOUTS])
 def test_a_bad_layout_is_one_line_and_exit_2(case, edits, words, tmp_path, capsys) -> None:
-    from cell.cli import main
-    from cell.scenario.loader import SCENARIOS_DIR
-    text = (SCENARIOS_DIR / "robot_centred_2mc.toml").read_text()
-    for old, new in edits:
-        assert old in text
-        text = text.replace(old, new, 1)
-    path = tmp_path / "layout.toml"
-    path.write_text(text)
-    assert main(["check", str(path)]) == 2
-    err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and str(path) in err[0]
-    for word in words:
-        assert word in err[0]
+    from cli_helpers import check_edited_scenario
+    check_edited_scenario("robot_centred_2mc", edits, words, tmp_path, capsys)
 
 
 def test_workcell_sequence_shows_a_round_of_the_machines(capsys) -> None:

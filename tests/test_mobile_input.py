@@ -7,6 +7,7 @@ import pytest
 
 from cell.cli import main
 from cell.scenario.loader import SCENARIOS_DIR
+from cli_helpers import check_edited_scenario
 
 NAME = "mobile_rail"
 
@@ -37,17 +38,7 @@ BAD_RAILS = [
 
 @pytest.mark.parametrize("case,edits,words", BAD_RAILS, ids=[c[0] for c in BAD_RAILS])
 def test_bad_rail_input_is_one_line_and_exit_2(case, edits, words, tmp_path, capsys):
-    text = (SCENARIOS_DIR / f"{NAME}.toml").read_text()
-    for old, new in edits:
-        assert old in text
-        text = text.replace(old, new, 1)
-    path = tmp_path / "cell.toml"
-    path.write_text(text)
-    assert main(["check", str(path)]) == 2
-    err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and str(path) in err[0], err
-    for word in words:
-        assert word in err[0], err[0]
+    check_edited_scenario(NAME, edits, words, tmp_path, capsys)
 
 
 def test_a_mobile_layout_without_a_rail_table(tmp_path, capsys):

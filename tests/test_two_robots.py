@@ -15,6 +15,7 @@ from cell.recording.readback import read_recording
 from cell.recording.session import attach_recorder, finish_recording, make_recorder
 from cell.runner import build_cell, run_cell, scenario_with
 from cell.scenario import load
+from cli_helpers import check_edited_scenario
 
 NAME = "robot_centred_2r"
 PARTS = 6
@@ -133,19 +134,7 @@ BAD_CELLS = [
 
 @pytest.mark.parametrize("case,edits,words", BAD_CELLS, ids=[c[0] for c in BAD_CELLS])
 def test_a_bad_two_robot_cell_is_one_line_and_exit_2(case, edits, words, tmp_path, capsys):
-    from cell.cli import main
-    from cell.scenario.loader import SCENARIOS_DIR
-    text = (SCENARIOS_DIR / f"{NAME}.toml").read_text()
-    for old, new in edits:
-        assert old in text
-        text = text.replace(old, new, 1)
-    path = tmp_path / "cell.toml"
-    path.write_text(text)
-    assert main(["check", str(path)]) == 2
-    err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and str(path) in err[0], err
-    for word in words:
-        assert word in err[0], err[0]
+    check_edited_scenario(NAME, edits, words, tmp_path, capsys)
 
 
 def test_a_drop_at_one_robot_stops_that_robot_only(tmp_path):
