@@ -1,7 +1,9 @@
 """The continuous transfer's plant side: a belt that never stops, its encoder and its sync sensor.
 
 The belt is a static geom whose surface velocity (MuJoCo's `surfacevel`, as the infeed conveyor
-of cell.sim.blocks.conveyor) is set once and never cleared. The encoder is the belt's own travel,
+of cell.sim.blocks.conveyor) is set once and never cleared. MuJoCo drives contacts with a geom's
+surface velocity only if the model was compiled with it nonzero (measured: a belt compiled at
+0 and set afterwards leaves the parts standing), so the model must give the belt its speed. The encoder is the belt's own travel,
 the surface velocity MuJoCo applies integrated over the simulation clock, counted in increments of
 `encoder_resolution_m` (a pulse is counted when a whole increment has passed, as a quadrature
 counter does). The sync sensor is a photo-eye across the belt at `sync_m` along the transfer: a
@@ -21,6 +23,7 @@ import mujoco
 import numpy as np
 from numpy.typing import ArrayLike
 
+from cell.errors import ModelError
 from cell.io_decl import SignalDecl
 from cell.signals import SignalImage
 from cell.sim.blocks.base import DeviceIO
@@ -64,6 +67,10 @@ class TrackingBeltIO(DeviceIO):
         self.latch_times_s: list[float] = []
         self._t: float | None = None
         self._blocked = False
+        for g in self.belt_geoms:
+            if not np.any(m.geom_surfacevel[g, :3]):
+                raise ModelError(f"{name}: belt geom {m.geom(g).name!r} was compiled without a "
+                                 "surface velocity; MuJoCo then drives no part on it")
         self.run()
 
     def signals(self) -> tuple[SignalDecl, ...]:
