@@ -21,7 +21,8 @@ def tracking_belt_signals(tf: str) -> tuple[SignalDecl, ...]:
 
 def tracking_station_signals(st: str) -> tuple[SignalDecl, ...]:
     """A tracking station: its state, the part it tracks, in sync, process on, window alarm."""
-    return (SignalDecl(f"{st}.track_state", "INT", "idle", "tracking station state"),
+    return (SignalDecl(f"{st}.track_state", "INT", "waiting_part",
+                       "tracking station state"),
             SignalDecl(f"{st}.track_part", "INT", -1, "latch index of the part tracked (-1: none)"),
             SignalDecl(f"{st}.in_sync", "DI", False, "robot moving with the part (work phase)"),
             SignalDecl(f"{st}.process_on", "DO", False, "process on (TCP on the seam)"),
