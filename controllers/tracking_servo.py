@@ -106,6 +106,7 @@ class TrackingServo:
         self._u_latch = 0.0       # part position at the latch, m
         self._u0 = 0.0            # part position at the sync start, m
         self.parts_worked = 0
+        self.cycle_times_s: list[float] = []   # sync start to back home, per part worked
 
     # ------------------------------------------------------------------ the part, from the encoder
     def part_u_m(self, t: float) -> float:
@@ -232,6 +233,7 @@ class TrackingServo:
         if phase == RETURN and self.phase == WORK:
             self.parts_worked += 1
         if phase == RETURN and tp >= self.sync_s + self.path.duration_s + self.return_s:
+            self.cycle_times_s.append(tp)
             self.phase, self.part = IDLE, -1
             self.q_setpoint = self.q_home.copy()
             return self.q_setpoint.copy()

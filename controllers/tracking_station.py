@@ -58,11 +58,13 @@ TRACKING_TABLE = Table(
 
 @dataclass(frozen=True)
 class TrackingStationConfig:
-    """A tracking station's name, transfer, position along it (m) and window."""
+    """A tracking station's name, transfer, position along it (m) and window; it shares no
+    zone (`zones` empty): its robot works only inside its own window."""
     name: str
     transfer: str
     x_m: float
     window: TrackingWindow
+    zones: tuple[str, ...] = ()
 
 
 class TrackingStation(RunsTable):
@@ -126,6 +128,7 @@ class TrackingStation(RunsTable):
             "count_done": Action("count_done", self._count_done, (), "part done"),
         }
         self.sm = StateMachine(TRACKING_TABLE, conds, acts, self._sigs[0])
+        self.timeline_role = "station"
 
     # ------------------------------------------------------------------ signals
     def signal_declarations(self) -> list[tuple[str, str, object, str]]:

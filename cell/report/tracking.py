@@ -57,3 +57,44 @@ def continuous_transfer_section(*, name: str, speed_mps: float, pitch_m: float, 
         "per_station": per_station,
         "analytic": analytic,
     }
+
+
+def _mean(values: list[float]) -> float | None:
+    return sum(values) / len(values) if values else None
+
+
+def continuous_station_entry(st: Any, sim_time_s: float) -> dict[str, Any]:
+    """One tracking station's `stations` entry (the keys of cell.report.stations'): busy while
+    tracking or returning, parts done and missed (controller), rejected and seam deviation (the
+    seam gauge), the measured station time (sync start to back home, mean)."""
+    ctrl, gauge = st.controller, st.gauge
+    times = ctrl.sm.state_time_s
+    busy = times.get("tracking", 0.0) + times.get("returning", 0.0)
+    results = gauge.results
+    rejected = sum(r.rejected for r in results)
+    done = ctrl.done
+    return {
+        "robot": st.robot.name,
+        "busy_share": busy / sim_time_s if sim_time_s > 0 else 0.0,
+        "parts_done": done,
+        "parts_missed": sum(ctrl.missed.values()),
+        "parts_rejected": rejected,
+        "first_pass_yield": (done - rejected) / done if done else None,
+        "seam_rms_mm": (math.sqrt(sum(r.rms_mm ** 2 for r in results) / len(results))
+                        if results else None),
+        "seam_max_mm": max((r.max_mm for r in results), default=None),
+        "station_time_s": _mean(st.robot.cycle_times_s),
+        "zones": [],
+        "zone_wait_s": 0.0,
+    }
+
+
+def continuous_transfer(cell: Any) -> dict[str, Any]:
+    """The `transfer` section of a composed continuous cell (cell.compose.continuous)."""
+    tf = cell.scenario.transfer
+    return continuous_transfer_section(
+        name=tf.name, speed_mps=tf.speed_mps, pitch_m=tf.pitch_m, baseline=tf.baseline,
+        resolution_m=tf.encoder_resolution_m, belt=cell.transfer.belt.report(cell.sim.t),
+        stations={s.spec.name: s.controller.report() for s in cell.stations},
+        probes={s.spec.name: s.probe.report() for s in cell.stations},
+        analytic=cell.tracking_analytic())

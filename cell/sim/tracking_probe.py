@@ -79,7 +79,14 @@ class TrackingProbe:
         self._max = max(self._max, err)
         self.samples += 1
 
-    def report(self) -> dict[str, Any]:
+    def read(self, t: float, image: Any) -> None:
+        """As an I/O block of the loop: one sample per scan, after the inputs are read."""
+        self.sample(t)
+
+    def write(self, t: float, image: Any) -> None:
+        """Nothing to write: the probe only measures."""
+
+    def report(self, sim_time_s: float | None = None) -> dict[str, Any]:
         """Sync times (s) and tracking error while in sync (mm) over the parts so far."""
         self._close_if_idle()
         sq = sum(r * r for r in self.part_rms_m)
