@@ -83,6 +83,8 @@ def analytic_cycle(cell: Any) -> tuple[float, dict[str, float]]:
     (`r1.robot_motion_s`). The shared pick zone and the conveyor's supply are left out: the
     simulation shows what they cost.
     """
+    if getattr(cell, "inline", False):   # Tc = max(station times) + index time
+        return cell.analytic()
     sc = cell.scenario
     robots = list(getattr(cell, "robots", None) or [cell.robot])
     if len(robots) > 1:

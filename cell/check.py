@@ -19,6 +19,9 @@ from controllers.robot_planner import PlanningError
 def check_scenario(name: str | None) -> str:
     """A short summary of a valid scenario; raises CellError for the first problem found."""
     scenario = load(name)
+    if scenario.in_line:
+        from cell.inline_tools import check_inline
+        return check_inline(scenario)
     cell = build_cell(scenario)
     source = scenario.source or scenario.name
     try:

@@ -22,6 +22,9 @@ from controllers.robot_planner import PlanningError
 def describe_sequence(scenario_name: str | None) -> str:
     """The state tables, the robot's cycle jobs with planned times, and the analytic estimate."""
     scenario = load(scenario_name)
+    if scenario.in_line:
+        from cell.inline_tools import describe_inline
+        return describe_inline(scenario)
     cell = build_cell(scenario)
     tables = [item.describe() for item in cell.controllers.items
               if hasattr(item, "describe") and not isinstance(item, RobotController)]

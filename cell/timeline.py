@@ -29,7 +29,7 @@ TIME_DIGITS = 6
 # Colours of the utilization categories (matplotlib named colours).
 CATEGORY_COLOURS = {"busy": "tab:green", "idle": "lightgrey", "blocked": "tab:red",
                     "starved": "gold"}
-LANE_ORDER = ("robot", "machine", "conveyor", "pallet")
+LANE_ORDER = ("robot", "machine", "conveyor", "pallet", "station", "transfer", "line")
 
 
 @dataclass(frozen=True)
@@ -55,6 +55,9 @@ def _lanes(cell: Any) -> list[_Lane]:
             role = "machine" if isinstance(item, MachineController) else "conveyor"
             if item.sm.state_signal is not None:
                 lanes.append(_Lane(item.config.name, role, item.sm, item.sm.state_signal))
+        elif getattr(item, "timeline_role", None) and item.sm.state_signal is not None:
+            lanes.append(_Lane(item.config.name, item.timeline_role, item.sm,
+                               item.sm.state_signal))   # an in-line cell's station, transfer, line
     return sorted(lanes, key=lambda lane: LANE_ORDER.index(lane.role))
 
 

@@ -152,7 +152,11 @@ def build_cell(scenario: Scenario, recorder=None,
                make_cell: Callable[[CellConfig], CellController] = CellController) -> Cell:
     """Compose plant, programs and controllers for `scenario` (one or several robots);
     `make_cell` builds each robot's cell controller from its config (default the built-in
-    sequencer; cell.gym passes the task controller)."""
+    sequencer; cell.gym passes the task controller). An in-line cell (layout = in_line) is
+    composed by cell.compose.inline."""
+    if scenario.in_line:
+        from cell.compose.inline import build_inline_cell
+        return build_inline_cell(scenario, recorder=recorder)
     cmap = compile_cell(scenario)
     events: list[dict[str, Any]] = []
 

@@ -96,9 +96,11 @@ def station_points(cmap: Any) -> np.ndarray:
     """World positions (m) of the cell's stations, at the model's initial pose.
 
     The root body of the robot, the conveyor, every machine and the pallet; the conveyor's pick
-    and infeed points, each machine's fixture and approach point, the pallet's slots. The 3D view
-    opens on their bounding box.
+    and infeed points, each machine's fixture and approach point, the pallet's slots (an in-line
+    cell's map gives its own: `working_points`). The 3D view opens on their bounding box.
     """
+    if hasattr(cmap, "working_points"):
+        return cmap.working_points()
     m = cmap.model
     d = mujoco.MjData(m)
     mujoco.mj_kinematics(m, d)

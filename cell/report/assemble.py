@@ -5,7 +5,8 @@ times, throughput: cell.report.production), the controllers (utilization, waits 
 the analytic estimate (cell.analytic), the simulation (contacts, timing, signal changes), the
 timeline (cell.timeline), the safety devices (`CellSafety.report`, or
 `cell.sim.safety_record.disabled_safety_section` for a cell without them) and the fault supervision
-(cell.fault_report), each robot's share (`robots`), the floor track's (`mobile`). Every key is always present, whatever the cell holds; `schema.json` in
+(cell.fault_report), each robot's share (`robots`), the floor track's (`mobile`), an in-line cell's stations and
+transfer (`stations`, `transfer`: cell.report.stations; empty and kind null elsewhere). Every key is always present, whatever the cell holds; `schema.json` in
 this package is the JSON Schema of the result. The keys are a contract users script against:
 extend them, never rename or drop them.
 """
@@ -19,6 +20,7 @@ from cell.fault_report import faults_section
 from cell.halt import halt_section
 from cell.payload_report import payload_section
 from cell.report.mobile import mobile_section
+from cell.report.stations import stations_section, transfer_section
 from cell.report.production import production_section, scrapped_parts
 from cell.sim.parts import Ledger
 from cell.sim.safety_record import disabled_safety_section
@@ -96,7 +98,11 @@ def robots_section(cell: Any) -> dict[str, Any]:
 
 
 def make_report(cell: Any, wall_time_s: float) -> dict[str, Any]:
-    """The report of a cell that has run (cell.runner.Cell), with every section."""
+    """The report of a cell that has run (cell.runner.Cell), with every section; an in-line
+    cell's comes from cell.report.inline_report."""
+    if getattr(cell, "inline", False):
+        from cell.report.inline_report import make_inline_report
+        return make_inline_report(cell, wall_time_s)
     sim_t = cell.sim.t
     ledger = cell.plant.ledger
     analytic, breakdown = analytic_cycle(cell)
@@ -110,7 +116,9 @@ def make_report(cell: Any, wall_time_s: float) -> dict[str, Any]:
              "robots": robots_section(cell),
              "halt": halt_section(cell),
              "devices": {b.name: b.report(sim_t) for b in cell.plant.blocks},
-             "mobile": mobile_section(cell, timeline)}
+             "mobile": mobile_section(cell, timeline),
+             "stations": stations_section(cell)}
+    extra["transfer"] = transfer_section(cell, extra["stations"])
     return build_report(scenario=cell.scenario.name, ledger=ledger, sim_time_s=sim_t,
                         wall_time_s=wall_time_s, utilization=cell.controllers.utilization(sim_t),
                         interlock_waits_s=cell.controllers.interlock_waits_s(),

@@ -16,6 +16,7 @@ from typing import Any
 
 from cell.errors import ScenarioError
 from cell.paths import SCENARIOS_DIR
+from cell.scenario.inline_check import no_inline_tables, with_inline
 from cell.scenario.schema import Scenario
 
 DEFAULT_SCENARIO = SCENARIOS_DIR / "robot_centred.toml"
@@ -99,7 +100,11 @@ def _validate(data: dict[str, Any], file: str, source: str) -> Scenario:
     _check_part(scenario, file)
     scenario = _one_or_many(scenario, data, file, "machine", "machines", "one machining centre")
     scenario = _one_or_many(scenario, data, file, "pallet", "pallets", "one output pallet")
-    scenario = _with_robots(scenario, data, file)
+    if scenario.in_line:
+        scenario = with_inline(scenario, data, file)
+    else:
+        no_inline_tables(scenario, data, file)
+        scenario = _with_robots(scenario, data, file)
     scenario = _with_rail(scenario, data, file)
     return dataclasses.replace(scenario, source=source)
 

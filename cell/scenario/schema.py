@@ -10,6 +10,7 @@ import dataclasses
 from dataclasses import dataclass
 
 from cell.scenario.events import EventSpec
+from cell.scenario.inline_schema import SeamSpec, StationSpec, TransferSpec
 from cell.scenario.safety_schema import SafetySpec
 from cell.scenario.schema_fields import spec
 
@@ -155,8 +156,9 @@ class Scenario:
     """A whole cell: what is in it, where, and how it is run."""
     name: str = spec("cell")
     description: str = spec("")
-    layout: str = spec("robot_centred", choices=("robot_centred", "mobile"),
-                       doc="robot_centred: the robot on a pedestal; mobile: on the floor track [rail]")
+    layout: str = spec("robot_centred", choices=("robot_centred", "mobile", "in_line"),
+                       doc="robot_centred: the robot on a pedestal; mobile: on the floor track "
+                       "[rail]; in_line: robots along a transfer [transfer] at [[stations]]")
     run: RunSpec = spec(factory=RunSpec)
     robot: RobotSpec = spec(factory=RobotSpec)
     gripper: GripperSpec = spec(factory=GripperSpec)
@@ -174,6 +176,11 @@ class Scenario:
     safety: SafetySpec = spec(factory=SafetySpec)
     rail: RailSpec = spec(factory=RailSpec, doc="[rail]: the floor track of a mobile cell")
     events: tuple[EventSpec, ...] = spec((), doc="[[events]]: operator, e-stop, reset, faults")
+    transfer: TransferSpec = spec(factory=TransferSpec, doc="[transfer]: the in-line cell's "
+                                  "transfer system")
+    stations: tuple[StationSpec, ...] = spec((), doc="[[stations]]: the in-line cell's robot "
+                                             "stations along the transfer")
+    seams: tuple[SeamSpec, ...] = spec((), doc="[[seams]]: process paths in the part's frame")
     faults: FaultsSpec = spec(factory=FaultsSpec)
     source: str = spec("", doc="the file it was loaded from (set by the loader)")
 
@@ -186,6 +193,11 @@ class Scenario:
     def mobile(self) -> bool:
         """Whether the robot stands on the floor track `rail` (layout = mobile)."""
         return self.layout == "mobile"
+
+    @property
+    def in_line(self) -> bool:
+        """Whether the robots stand along a transfer (layout = in_line)."""
+        return self.layout == "in_line"
 
     @property
     def all_robots(self) -> tuple[RobotSpec, ...]:

@@ -1,7 +1,8 @@
 """The part ledger and the infeed's arrival schedule.
 
 Every released part is accounted for: waiting (on the conveyor), in process (robot or
-machine), finished (on the pallet or swapped out with a full pallet), or scrapped with a reason.
+machine), finished (on the pallet or swapped out with a full pallet), scrapped with a reason, or
+missed (an in-line part that a station let pass unserved).
 The pool of MuJoCo part bodies is reused: a part swapped out or scrapped goes back to the store.
 """
 
@@ -14,6 +15,7 @@ import numpy as np
 from cell.scenario import ArrivalSpec
 
 WAITING, IN_PROCESS, FINISHED, SCRAPPED = "waiting", "in_process", "finished", "scrapped"
+MISSED = "missed"    # an in-line part that passed a station unserved and left the line so
 
 
 @dataclass
@@ -57,13 +59,14 @@ class Ledger:
         self.free.sort()
 
     def counts(self) -> dict[str, int]:
-        """Released, completed, in process, waiting and scrapped part counts."""
+        """Released, completed, in process, waiting, scrapped and missed part counts."""
         states = [p.state for p in self.parts]
         return {"parts_released": len(states),
                 "parts_completed": states.count(FINISHED),
                 "parts_in_process": states.count(IN_PROCESS),
                 "parts_waiting": states.count(WAITING),
-                "parts_scrapped": states.count(SCRAPPED)}
+                "parts_scrapped": states.count(SCRAPPED),
+                "parts_missed": states.count(MISSED)}
 
 
 class ArrivalSchedule:
