@@ -8,7 +8,11 @@ States  loading -> waiting_stations -> indexing -> loading: after each index the
         unloader work while the stations do; the line indexes only when every station reports
         done, the load nest holds a part and the unload nest is clear (lecture notes,
         "Intermittent Transfer": all parts move together to the next stop).
-`cycle_starts_s` keeps the time of each index request: the line's cycle is the time between two.
+`cycle_starts_s` keeps the time of each index request: the line's cycle is the time between two;
+`index_times_s` each index's time from the request to the parts in position, as the line sees it.
+Scanned after the stations (which scan after the transfer), the line sees a station's done in
+the scan it is reported and the stations see the transfer's in-position in the scan it is set:
+the cycle is the last station's working time plus the index time, with no scan lost between.
 """
 
 from __future__ import annotations
@@ -62,6 +66,7 @@ class LineController(RunsTable):
                     "state": f"{config.name}.state"}
         self.done_sigs = tuple(f"{st}.done" for st in config.stations)
         self.cycle_starts_s: list[float] = []
+        self.index_times_s: list[float] = []
         self._indexes_at_request = 0
         self._loaded = False
         s = self.sig
@@ -82,8 +87,7 @@ class LineController(RunsTable):
             "end_handling": Action("end_handling", self._end_handling, (),
                                    f"{s['load']} off, {s['unload']} off"),
             "request_index": Action("request_index", self._request, (), f"{s['request']} on"),
-            "end_index": Action("end_index", lambda img: img.__setitem__(s["request"], False), (),
-                                f"{s['request']} off"),
+            "end_index": Action("end_index", self._end_index, (), f"{s['request']} off"),
             "load_unload": Action("load_unload", self._load_unload, (),
                                   f"{s['load']} on, {s['unload']} on"),
         }
@@ -112,6 +116,10 @@ class LineController(RunsTable):
         image[self.sig["request"]] = True
         self._indexes_at_request = int(image[self.sig["indexes"]])
         self.cycle_starts_s.append(image.t)
+
+    def _end_index(self, image: SignalImage) -> None:
+        image[self.sig["request"]] = False
+        self.index_times_s.append(image.t - self.cycle_starts_s[-1])
 
     def _load_unload(self, image: SignalImage) -> None:
         image[self.sig["load"]] = True

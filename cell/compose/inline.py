@@ -2,7 +2,7 @@
 
 scenario -> MjModel + InlineMap (cell.build.inline_model) -> the plant with its blocks (the
 transfer's, a seam gauge per station) -> the controllers in scan order: the transfer's, the
-line's, the arbiters of shared zones, each station's, each station robot's program. The
+arbiters of shared zones, each station's, each station robot's program, the line's. The
 transfer is built by its kind's builder in `TRANSFERS` (the intermittent walking beam here); a
 builder gives the transfer's blocks and controllers and the signal that tells a station a part
 may be worked (`ready`). A station's robot gets its part frame as data (`PartFrame`: the nest's
@@ -260,9 +260,12 @@ def build_inline_cell(scenario: Scenario, recorder: Any = None) -> InlineCell:
     plant.blocks = [*transfer.blocks, *(s.gauge for s in stations)]
     line = LineController(LineConfig(tf.name, tuple(s.spec.name for s in stations),
                                      nest_sigs[0], nest_sigs[-1]))
-    controllers = Controllers([*transfer.controllers, line,
+    # Scan order: the transfer, the zones' arbiters, the stations, their robots, the line
+    # (controllers.inline_line: no scan lost between a station's done and the next index).
+    controllers = Controllers([*transfer.controllers,
                                *(ZoneArbiter(cfg) for cfg, *_ in zones.values()),
-                               *(s.controller for s in stations), *(s.robot for s in stations)])
+                               *(s.controller for s in stations), *(s.robot for s in stations),
+                               line])
     image = SignalImage()
     plant.declare(image)
     controllers.declare(image)

@@ -5,8 +5,8 @@ Per station: its robot, its busy share (time working over the run: the line bala
 done, missed and rejected, first-pass yield (parts done and not rejected there over parts done),
 the seam deviation over its parts (RMS over every part's RMS, the largest maximum; mm, from the
 seam gauge, cell.sim.blocks.seam_gauge), the measured station time (robot program, start to
-done, mean) and the zone waits. The intermittent transfer: the measured index time (request to
-parts in position, mean), the bottleneck station (the longest station time), the measured
+done, mean) and the zone waits. The intermittent transfer: the measured index time (the line's
+request to the parts in position, mean), the bottleneck station (the longest station time), the measured
 cycle (time between index requests, steady mean) and the analytic
 Tc = max(station times) + index time (element times: each station's planned program and the
 beam's trapezoids). A cell that is not in-line has an empty `stations` and `transfer.kind` null.
@@ -72,7 +72,6 @@ def transfer_section(cell: Any, stations: dict[str, Any]) -> dict[str, Any]:
     sc = cell.scenario
     if sc.transfer.kind != "intermittent":
         return {"kind": sc.transfer.kind, "name": sc.transfer.name}
-    ctrl = cell.transfer.controllers[0]
     measured = {k: v["station_time_s"] for k, v in stations.items()}
     known = {k: v for k, v in measured.items() if v is not None}
     analytic, _ = cell.analytic()
@@ -80,8 +79,8 @@ def transfer_section(cell: Any, stations: dict[str, Any]) -> dict[str, Any]:
         "kind": "intermittent",
         "name": sc.transfer.name,
         "pitch_m": sc.transfer.pitch_m,
-        "indexes": len(ctrl.index_times_s),
-        "index_time_s": _mean(ctrl.index_times_s),
+        "indexes": len(cell.line.index_times_s),
+        "index_time_s": _mean(cell.line.index_times_s),
         "index_time_analytic_s": cell.transfer.index_time_s,
         "station_times_s": measured,
         "station_times_analytic_s": cell.station_times_s(),

@@ -4,8 +4,11 @@ While the station's `process_on` is set, every scan takes the robot's `tcp` site
 the pose of the part body at the station's nest from MjData and expresses the tcp in the part's
 frame, part_p_tcp = R_part^T (world_p_tcp - world_p_part); when the process goes off, the
 deviation of each sample from the seam (its distance to the nearest point of the path,
-cell.trajectory.seam_path) gives the part's RMS and maximum (mm). A maximum beyond the station's
-tolerance rejects the part (scrapped, reason `seam_deviation`). Input `<st>.part_rejected`: the
+cell.trajectory.seam_path) gives the part's RMS (mm). The maximum is taken both ways (the
+Hausdorff distance of bead and seam): the farthest sample from the seam, and the farthest seam
+point (every `SEAM_STEP_M`) from the tcp's trace (a polyline through the samples), so a tcp that
+stops short of the seam's end, or skips part of it, deviates by the stretch it left out. A
+maximum beyond the station's tolerance rejects the part (scrapped, reason `seam_deviation`). Input `<st>.part_rejected`: the
 part now resting at the nest carries a reject mark.
 """
 
@@ -25,6 +28,19 @@ from cell.sim.parts import SCRAPPED, Part
 from cell.trajectory.seam_path import SeamPath
 
 SEAM_DEVIATION = "seam_deviation"   # the scrap reason
+SEAM_STEP_M = 0.001                 # seam points checked for coverage this far apart, m
+
+
+def distance_to_polyline(points: np.ndarray, trace: np.ndarray) -> np.ndarray:
+    """Distance (m) of each point (m, 3) to the polyline through `trace` (n, 3)."""
+    if len(trace) == 1:
+        return np.linalg.norm(points - trace[0], axis=1)
+    a, b = trace[:-1], trace[1:]
+    ab = b - a
+    length2 = np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-18)
+    u = np.clip(np.einsum("mij,ij->mi", points[:, None, :] - a[None], ab) / length2, 0.0, 1.0)
+    foot = a[None] + u[..., None] * ab[None]
+    return np.min(np.linalg.norm(points[:, None, :] - foot, axis=2), axis=1)
 
 
 class PartsAtNests(Protocol):
@@ -91,8 +107,11 @@ class SeamGaugeIO(DeviceIO):
         trace, self._trace = self._trace, None
         if not trace.points:
             return
-        dev_mm = self.seam.deviation(np.array(trace.points)) * 1000.0
-        rms, worst = float(np.sqrt(np.mean(dev_mm ** 2))), float(np.max(dev_mm))
+        points = np.array(trace.points)
+        dev_mm = self.seam.deviation(points) * 1000.0
+        uncovered_mm = distance_to_polyline(self.seam.samples(SEAM_STEP_M), points) * 1000.0
+        rms = float(np.sqrt(np.mean(dev_mm ** 2)))
+        worst = max(float(np.max(dev_mm)), float(np.max(uncovered_mm)))
         rejected = worst > self.tolerance_mm
         self.results.append(SeamResult(trace.part.id, rms, worst, len(trace.points), rejected))
         image[self._sig_rms] = rms
