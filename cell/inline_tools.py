@@ -30,6 +30,9 @@ def _plans(cell: Any) -> list[tuple[Any, list[Any]]]:
 
 def check_inline(scenario: Scenario) -> str:
     """A short summary of a valid in-line scenario; raises CellError for the first problem."""
+    if scenario.transfer.kind == "continuous":
+        from cell.continuous_tools import check_continuous_line
+        return check_continuous_line(scenario)
     cell = build_cell(scenario)
     plans = _plans(cell)
     m = cell.cmap.model
@@ -57,6 +60,9 @@ def check_inline(scenario: Scenario) -> str:
 
 def describe_inline(scenario: Scenario) -> str:
     """The line's state tables, each robot's program with planned times, the estimate."""
+    if scenario.transfer.kind == "continuous":
+        from cell.continuous_tools import describe_continuous
+        return describe_continuous(scenario)
     cell = build_cell(scenario)
     header = (f"{scenario.source}: {scenario.name}, transfer {scenario.transfer.kind}, "
               f"PLC scan {scenario.run.scan_s * 1000:g} ms, robot path rate "

@@ -223,6 +223,45 @@ class TrackingServo:
         b = blend((tw - self.path.duration_s) / self.return_s)
         return (1.0 - b) * self.belt.world_p(u, self.path.depart_point) + b * home
 
+    def _setpoint(self, tp_arm: float, u_arm: float, tp_rail: float, u_rail: float,
+                  q_near: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Joints for the plan at plan time `tp_arm` with the part at `u_arm` (and, for the
+        carriage, at `tp_rail`, `u_rail`): the closed-form solution nearest `q_near`."""
+        T = np.eye(4)
+        T[:3, :3] = self.R_tcp
+        if self.moving_baseline:
+            s_arm = self._rail_at(tp_arm, u_arm)
+            T[:3, 3] = self._target(tp_arm, u_arm, s_arm) - s_arm * self._dir
+            q_arm = self._arm0.ik(T, q_near=q_near[1:])[0]
+            return np.concatenate([[self._rail_at(tp_rail, u_rail)], q_arm])
+        T[:3, 3] = self._target(tp_arm, u_arm, 0.0)
+        return self.robot.ik(T, q_near=q_near)[0]
+
+    def dry_run(self, u_m: float, speed_mps: float, rate_hz: float) -> tuple[int, int, float]:
+        """The whole plan for a part started at `u_m` on a belt at `speed_mps`, solved offline
+        at `rate_hz` (no servo lag, no encoder): (points, points out of reach, the first one's
+        plan time or -1). The servo's own state is left as it was."""
+        saved = (self.sync_s, self.return_s, self._u0)
+        self._u0 = u_m
+        self.sync_s = self.sync_time_s(u_m, speed_mps)
+        travel = speed_mps * (self.sync_s + self.path.duration_s)
+        self.return_s = self.return_time_s(u_m + travel, travel if self.moving_baseline else 0.0)
+        total = self.sync_s + self.path.duration_s + self.return_s
+        n = int(total * rate_hz) + 1
+        q, bad, first = self.q_home.copy(), 0, -1.0
+        try:
+            for k in range(n):
+                tp = k / rate_hz
+                u = u_m + speed_mps * tp
+                try:
+                    q = self._setpoint(tp, u, tp, u, q)
+                except (CellError, IndexError):
+                    bad += 1
+                    first = tp if first < 0.0 else first
+        finally:
+            self.sync_s, self.return_s, self._u0 = saved
+        return n, bad, first
+
     # ------------------------------------------------------------------ servo
     def servo(self, t: float, q_measured: object) -> NDArray[np.float64]:
         """One path update: the joint setpoint (rad; m for the carriage)."""
@@ -238,28 +277,13 @@ class TrackingServo:
             self.q_setpoint = self.q_home.copy()
             return self.q_setpoint.copy()
         self.phase = phase
-        ta = t + self.lead_s
-        u = self.part_u_m(ta)
-        T = np.eye(4)
-        T[:3, :3] = self.R_tcp
         try:
-            if self.moving_baseline:
-                s_arm = self._rail_at(tp + self.lead_s, u)
-                T[:3, 3] = self._target(tp + self.lead_s, u, s_arm) - s_arm * self._dir
-                q_arm = self._arm0.ik(T, q_near=self.q_setpoint[1:])[0]
-                s_cmd = self._rail_at(tp + self.rail_lead_s, self.part_u_m(t + self.rail_lead_s))
-                self.q_setpoint = np.concatenate([[s_cmd], q_arm])
-            else:
-                T[:3, 3] = self._target(tp + self.lead_s, u, 0.0)
-                self.q_setpoint = self.robot.ik(T, q_near=self.q_setpoint)[0]
+            self.q_setpoint = self._setpoint(tp + self.lead_s, self.part_u_m(t + self.lead_s),
+                                             tp + self.rail_lead_s,
+                                             self.part_u_m(t + self.rail_lead_s), self.q_setpoint)
         except (CellError, IndexError) as exc:
             self.stop(f"{self.name}: tracked path out of reach ({exc})")
         return self.q_setpoint.copy()
-
-    @property
-    def return_started(self) -> bool:
-        return self.phase == RETURN
-
 
 def tcp_down(yaw_rad: float = 0.0) -> NDArray[np.float64]:
     """part_R_tcp of a torch pointing down the part's -z, its x along the part's x turned by yaw."""

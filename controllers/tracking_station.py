@@ -209,6 +209,12 @@ class TrackingStation(RunsTable):
         image[self._sigs[3]] = servo.process_on(t)
         image[self._sigs[4]] = self.sm.state == ALARM
 
+    def describe(self) -> str:
+        """The station's state table as text, under its name and window."""
+        w = self.window
+        return (f"station {self.name} (window {w.start_m:+g} / {w.max_start_m:+g} / "
+                f"{w.end_m:+g} m)\n" + self.sm.describe())
+
     @property
     def state(self) -> str:
         return self.sm.state

@@ -54,6 +54,9 @@ def stations_section(cell: Any) -> dict[str, Any]:
     if not getattr(cell, "inline", False):
         return {}
     t = float(cell.sim.t)
+    if getattr(cell, "continuous", False):
+        from cell.report.tracking import continuous_station_entry
+        return {st.spec.name: continuous_station_entry(st, t) for st in cell.stations}
     return {st.spec.name: station_entry(cell, st, t) for st in cell.stations}
 
 
@@ -70,6 +73,9 @@ def transfer_section(cell: Any, stations: dict[str, Any]) -> dict[str, Any]:
     if not getattr(cell, "inline", False):
         return {"kind": None}
     sc = cell.scenario
+    if getattr(cell, "continuous", False):
+        from cell.report.tracking import continuous_transfer
+        return continuous_transfer(cell)
     if sc.transfer.kind != "intermittent":
         return {"kind": sc.transfer.kind, "name": sc.transfer.name}
     measured = {k: v["station_time_s"] for k, v in stations.items()}

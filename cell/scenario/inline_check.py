@@ -73,6 +73,9 @@ def with_inline(scenario: Any, data: dict[str, Any], file: str) -> Any:
     _check_stations(scenario, robots, file)
     for k, seam in enumerate(scenario.seams):
         _check_seam(seam, f"seams[{k}]", file)
+    if scenario.transfer.kind == "continuous":
+        from cell.scenario.continuous_check import check_continuous
+        check_continuous(scenario, file)
     return dataclasses.replace(scenario, robots=robots, robot=robots[0])
 
 
@@ -102,6 +105,8 @@ def _check_stations(scenario: Any, robots: tuple[Any, ...], file: str) -> None:
         if st.seam not in seams:
             raise ScenarioError(f"{file}: {key}.seam: expected one of the seams "
                                 f"({', '.join(seams)}), got '{st.seam}'")
+        if tf.kind == "continuous":   # a belt has no nests: the tracking window places the work
+            continue
         nest = st.x_m / tf.pitch_m
         if abs(nest - round(nest)) * tf.pitch_m > NEST_TOL_M or not 0 < round(nest) < n - 1:
             raise ScenarioError(f"{file}: {key}.x_m: expected a nest between the load and the "

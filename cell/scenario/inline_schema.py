@@ -16,6 +16,7 @@ from cell.scenario.schema_fields import spec
 
 TRANSFER_KINDS = ("intermittent", "continuous", "non_synchronous")
 SEGMENT_KINDS = ("line", "arc")
+BASELINES = ("stationary", "moving")
 
 
 @dataclass(frozen=True)
@@ -36,6 +37,19 @@ class TransferSpec:
                              "(the part rides on friction: below mu g)")
     lift_m: float = spec(0.02, lo=0.005, hi=0.1, doc="walking beam lift above the rests, m")
     lift_speed_mps: float = spec(0.1, lo=0.01, hi=1.0, doc="highest lift speed, m/s")
+    # continuous transfer (tracking): the belt runs at speed_mps and never stops
+    encoder_resolution_m: float = spec(1.0e-4, lo=1.0e-6, hi=0.01, doc="continuous: belt "
+                                       "travel per encoder count, m")
+    sync_sensor_m: float = spec(0.3, lo=0.0, hi=30.0, doc="continuous: the sync sensor (a "
+                                "photo-eye across the belt) along the transfer, m")
+    sync_tolerance_mm: float = spec(1.0, lo=0.01, hi=50.0, doc="continuous: the robot is in "
+                                    "sync when its tcp is this close to its point on the part, mm")
+    baseline: str = spec("stationary", choices=BASELINES, doc="continuous: stationary (the arm "
+                         "tracks the part) or moving (the robot rides a rail beside the belt)")
+    rail_length_m: float = spec(1.5, lo=0.3, hi=10.0, doc="moving baseline: each robot's rail "
+                                "travel, m")
+    rail_speed_mps: float = spec(1.0, lo=0.05, hi=3.0, doc="moving baseline: the carriage's "
+                                 "highest speed, m/s")
 
 
 @dataclass(frozen=True)
@@ -66,3 +80,10 @@ class StationSpec:
                                "the seam before the part is rejected, mm")
     approach_m: float = spec(0.05, lo=0.005, hi=0.3, doc="approach and depart distance along "
                              "the tool axis above the seam's ends, m")
+    # continuous transfer: the tracking window, belt coordinates of the part relative to x_m
+    window_start_m: float = spec(-0.2, lo=-5.0, hi=5.0, doc="continuous: the robot starts a "
+                                 "part there (start distance), m")
+    window_max_start_m: float = spec(-0.1, lo=-5.0, hi=5.0, doc="continuous: a part past it "
+                                     "is not started (maximum start distance), m")
+    window_end_m: float = spec(0.3, lo=-5.0, hi=5.0, doc="continuous: the robot must have "
+                               "left the part before it (end-of-work-area limit), m")
