@@ -9,15 +9,22 @@ at u0 + v T_e, so a part started at the window start fits while v T_e <= end_m -
   v_window = (end_m - start_m) / T_e.
 The robot is back for the next part, a pitch p later, only while its cycle T_c (sync, work,
 return) fits the arrival interval p / v:  v_pitch = p / T_c.
-The line then does v / p parts per second (the belt's speed over the part pitch), every part
-served; above min(v_window, v_pitch) of the slowest station the estimate stops holding.
+T_e and T_c grow a little with v (the part moves on while the robot comes and goes), so each
+limit is the fixed point of its formula. The line then does v / p parts per second (the belt's
+speed over the part pitch), every part served; above min(v_window, v_pitch) of the slowest
+station the estimate stops holding.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from cell.errors import ScenarioError
+
+# The speed limits' fixed-point iteration: rounds at most, and the change that ends it (m/s).
+FIXED_POINT_ROUNDS = 50
+FIXED_POINT_TOL_MPS = 1e-9
 
 # Missed-part causes (report keys).
 MISSED_PASSED = "passed_unserved"      # past the maximum start distance before the robot was free
@@ -63,16 +70,35 @@ def pitch_speed_limit_mps(pitch_m: float, cycle_s: float) -> float:
     return pitch_m / cycle_s
 
 
-def analytic_line(speed_mps: float, pitch_m: float,
-                  stations: dict[str, tuple[TrackingWindow, float, float]]) -> dict[str, object]:
-    """The line's estimate: `stations` maps a station to (window, engaged_s, cycle_s).
+def fixed_point_mps(limit: Callable[[float], float], start_mps: float) -> float:
+    """The speed v = limit(v): a station's times grow a little with the belt speed (the part
+    moves on while the robot comes and goes), so its limit is where the two meet, found by
+    iterating from `start_mps` (the times change slowly with v: the iteration contracts)."""
+    v = start_mps
+    for _ in range(FIXED_POINT_ROUNDS):
+        nxt = limit(v)
+        if abs(nxt - v) <= FIXED_POINT_TOL_MPS:
+            return nxt
+        v = nxt
+    return v
 
-    Returns parts per second (speed / pitch), each station's two speed limits, the station and
-    limit where the estimate stops holding (the lowest), and whether it holds at `speed_mps`."""
-    limits = {st: {"window_mps": window_speed_limit_mps(w, te),
-                   "pitch_mps": pitch_speed_limit_mps(pitch_m, tc),
-                   "engaged_s": te, "cycle_s": tc}
-              for st, (w, te, tc) in stations.items()}
+
+def analytic_line(speed_mps: float, pitch_m: float,
+                  stations: dict[str, tuple[TrackingWindow, Callable[[float], float],
+                                            Callable[[float], float]]]) -> dict[str, object]:
+    """The line's estimate: `stations` maps a station to (window, engaged_s(v), cycle_s(v)).
+
+    Returns parts per second (speed / pitch), each station's two speed limits (each the fixed
+    point of its formula) with its engaged and cycle times at `speed_mps`, the station and limit
+    where the estimate stops holding (the lowest), and whether it holds at `speed_mps`."""
+    limits = {}
+    for st, (w, engaged, cycle) in stations.items():
+        limits[st] = {
+            "window_mps": fixed_point_mps(lambda v: window_speed_limit_mps(w, engaged(v)),
+                                          speed_mps),
+            "pitch_mps": fixed_point_mps(lambda v: pitch_speed_limit_mps(pitch_m, cycle(v)),
+                                         speed_mps),
+            "engaged_s": engaged(speed_mps), "cycle_s": cycle(speed_mps)}
     worst_station, worst_kind, worst = "", "", float("inf")
     for st, lim in limits.items():
         for kind in ("window_mps", "pitch_mps"):

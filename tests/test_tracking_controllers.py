@@ -77,11 +77,21 @@ def test_analytic_limits_by_hand():
     """Window 0.5 m long, on the part 3.15 s: 0.5 / 3.15 = 0.1587 m/s; pitch 0.6 m over a 4.5 s
     cycle: 0.1333 m/s, the lower, so the pitch limits station st2."""
     w = TrackingWindow(-0.15, 0.0, 0.35)
-    est = analytic_line(0.1, 0.6, {"st1": (w, 3.15, 3.9), "st2": (w, 3.15, 4.5)})
+    est = analytic_line(0.1, 0.6, {"st1": (w, lambda v: 3.15, lambda v: 3.9),
+                                   "st2": (w, lambda v: 3.15, lambda v: 4.5)})
     assert est["parts_per_s"] == pytest.approx(0.1 / 0.6)
     assert est["per_station"]["st1"]["window_mps"] == pytest.approx(0.5 / 3.15)
     assert est["holds_up_to_mps"] == pytest.approx(0.6 / 4.5)
     assert (est["limited_by"], est["limit"], est["holds"]) == ("st2", "pitch", True)
+
+
+def test_analytic_limit_is_the_fixed_point_when_times_grow_with_speed():
+    """A cycle of 4 s + 10 s/m x v (the return grows with how far the part went): the pitch
+    limit solves v = 0.6 / (4 + 10 v), i.e. 10 v^2 + 4 v - 0.6 = 0: v = (-4 + sqrt(16 + 24)) / 20."""
+    w = TrackingWindow(-0.15, 0.0, 0.35)
+    est = analytic_line(0.05, 0.6, {"st1": (w, lambda v: 3.0, lambda v: 4.0 + 10.0 * v)})
+    assert est["per_station"]["st1"]["pitch_mps"] == pytest.approx((-4 + math.sqrt(40)) / 20)
+    assert est["per_station"]["st1"]["cycle_s"] == pytest.approx(4.5)
 
 
 @pytest.mark.parametrize("speed", [0.05, 0.2])

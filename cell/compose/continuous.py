@@ -91,7 +91,9 @@ class ContinuousCell(InlineCell):
         rows = {}
         for s in self.stations:
             u = s.spec.x_m + s.spec.window_start_m
-            rows[s.spec.name] = (s.controller.window, s.robot.engaged_s(u, v), s.robot.cycle_s(u, v))
+            rows[s.spec.name] = (s.controller.window,
+                                 lambda sp, r=s.robot, u=u: r.engaged_s(u, sp),
+                                 lambda sp, r=s.robot, u=u: r.cycle_s(u, sp))
         return analytic_line(v, tf.pitch_m, rows)
 
     def analytic(self) -> tuple[float, dict[str, float]]:
