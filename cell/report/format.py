@@ -33,7 +33,8 @@ def format_report(r: dict[str, Any]) -> str:
     con.print(f"workcell report: {r['scenario']}")
     con.print(f"parts released {r['parts_released']}, completed {r['parts_completed']}, "
               f"in process {r['parts_in_process']}, waiting {r['parts_waiting']}, "
-              f"scrapped {r['parts_scrapped']}")
+              f"scrapped {r['parts_scrapped']}"
+              + (f", missed {r['parts_missed']}" if r.get("parts_missed") else ""))
     ct = r["cycle_time_s"]
     t = Table(title="cycle time (s)", show_edge=False)
     for col in ("mean", "p50", "p95", "min", "max", "analytic"):
@@ -91,6 +92,28 @@ def format_report(r: dict[str, Any]) -> str:
                   f"Tr {_fmt(mobile['repositioning_time_s'], ' s')}: n = (Tm + Ts) / (Ts + Tr) "
                   f"= {_fmt(mobile['interference_n'])} machines for {mobile['machines']} here "
                   "(the simulated optimum: python bench/mobile_machines.py)")
+    if r.get("stations"):   # an in-line cell
+        _print_line(con, r)
     con.print(f"simulated {r['sim_time_s']:.1f} s in {r['wall_time_s']:.1f} s wall "
               f"(real-time factor {_fmt(r['realtime_factor'], digits=1)})")
     return buf.getvalue().rstrip()
+
+
+def _print_line(con: Console, r: dict[str, Any]) -> None:
+    """An in-line cell's stations (line balance, yield, seam deviation) and its transfer."""
+    t = Table(title="stations", show_edge=False)
+    for col in ("station", "robot", "busy", "time s", "done", "rejected", "yield",
+                "RMS mm", "max mm", "zone s"):
+        t.add_column(col, justify="left" if col in ("station", "robot") else "right")
+    for name, st in r["stations"].items():
+        t.add_row(name, st["robot"], _fmt(st["busy_share"], digits=3), _fmt(st["station_time_s"]),
+                  str(st["parts_done"]), str(st["parts_rejected"]),
+                  _fmt(st["first_pass_yield"], digits=3), _fmt(st["seam_rms_mm"], digits=3),
+                  _fmt(st["seam_max_mm"], digits=3), _fmt(st["zone_wait_s"]))
+    con.print(t)
+    tf = r["transfer"]
+    if tf.get("kind") == "intermittent":
+        con.print(f"transfer {tf['name']} intermittent: {tf['indexes']} indexes, index time "
+                  f"{_fmt(tf['index_time_s'], ' s')} (motion {_fmt(tf['index_time_analytic_s'], ' s')}),"
+                  f" bottleneck {tf['bottleneck']}; cycle {_fmt(tf['cycle_s'], ' s')}, analytic "
+                  f"Tc = max(station times) + index time = {_fmt(tf['analytic_cycle_s'], ' s')}")
