@@ -77,7 +77,8 @@ class StationController(RunsTable):
         self.req_sigs = tuple(f"{z}.req.{r}" for z in config.zones)
         self.grant_sigs = tuple(f"{z}.grant.{r}" for z in config.zones)
         self.parts_done = 0
-        self.parts_skipped = 0
+        self.parts_skipped = 0          # parts marked rejected upstream, let pass
+        self.parts_missed = 0           # parts that passed unserved (none on an indexing line)
         self.busy_times_s: list[float] = []
         self._started_at = 0.0
         s = self.sig

@@ -284,9 +284,9 @@ class SeamRobot:
                 self.program_times_s.append(t - self.started_at)
             self.phases = []
             return self.q_setpoint.copy()
-        return self.servo_first(t)
+        return self._begin_phase()
 
-    def servo_first(self, t: float) -> np.ndarray:
+    def _begin_phase(self) -> np.ndarray:
         """The first setpoint of the phase just begun."""
         phase = self.phases[self.phase_index]
         self.process_on = phase.process

@@ -27,6 +27,7 @@ from cell.compose.cell import robot_limits
 from cell.compose.robots import RobotGroup
 from cell.errors import ScenarioError
 from cell.io_inline import nest_signal
+from cell.report.stations import intermittent_figures
 from cell.kinematics.robot_kinds import kind_robot
 from cell.scenario import Scenario
 from cell.scenario.inline_schema import SeamSpec, StationSpec
@@ -55,27 +56,46 @@ ZONE_TOP_M = 2.0
 
 @dataclass
 class TransferBuild:
-    """What a transfer kind's builder adds: plant blocks, controllers (scanned first), the
-    signal that lets a station work its part, and the analytic index (or move-on) time, s."""
+    """What a transfer kind's builder adds to the line.
+
+    `blocks`: its plant blocks (read and written before the stations' gauges); `controllers`:
+    its controllers, scanned first; `ready`: the signal that lets a station work the part at its
+    nest; `line`: the line controller, scanned last (it sees every station's done); `figures`:
+    the kind's own figures for the report's `transfer` section, from the run (cell, stations
+    section); `analytic`: the line's analytic cycle and its breakdown from the stations' planned
+    times (s); `index_time_s`: the transfer's own share of the cycle (s), 0 where it has none.
+    """
     blocks: list[DeviceIO]
     controllers: list[Any]
     ready: str
-    index_time_s: float
+    line: Any
+    figures: Callable[[Any, dict[str, Any]], dict[str, Any]]
+    analytic: Callable[[dict[str, float]], tuple[float, dict[str, float]]]
+    index_time_s: float = 0.0
 
 
 def _intermittent(scenario: Scenario, cmap: InlineMap, nests: tuple[str, ...],
-                  plant: InlinePlant) -> TransferBuild:
+                  plant: InlinePlant, stations: tuple[str, ...]) -> TransferBuild:
+    """The walking beam, its controller and the indexing line's controller."""
     tf = scenario.transfer
     beam = WalkingBeamIO(cmap.transfer, cmap.model, plant.d, plant.frame, pitch_m=tf.pitch_m,
                          lift_m=tf.lift_m, speed_mps=tf.speed_mps, accel_mps2=tf.accel_mps2,
                          lift_speed_mps=tf.lift_speed_mps, nests=nests)
+    index_s = index_time_s(tf.pitch_m, tf.lift_m, tf.speed_mps, tf.accel_mps2,
+                           tf.lift_speed_mps)
+    line = LineController(LineConfig(tf.name, stations, nests[0], nests[-1]))
+
+    def analytic(times: dict[str, float]) -> tuple[float, dict[str, float]]:
+        breakdown = {f"{k}.station_s": v for k, v in times.items()}
+        breakdown["index_s"] = index_s
+        return max(times.values()) + index_s, breakdown
+
     return TransferBuild([beam], [IntermittentTransfer(TransferConfig(tf.name))],
-                         f"{tf.name}.in_position",
-                         index_time_s(tf.pitch_m, tf.lift_m, tf.speed_mps, tf.accel_mps2,
-                                      tf.lift_speed_mps))
+                         f"{tf.name}.in_position", line, intermittent_figures, analytic, index_s)
 
 
-# The transfer kinds built, by `transfer.kind`.
+# The transfer kinds built, by `transfer.kind`: builder(scenario, cmap, nest signals, plant,
+# station names in line order) -> TransferBuild.
 TRANSFERS: dict[str, Callable[..., TransferBuild]] = {"intermittent": _intermittent}
 
 
@@ -101,12 +121,16 @@ class InlineCell:
     sim: Simulation
     stations: list[StationParts]
     transfer: TransferBuild
-    line: LineController
     zones: list[ZoneConfig]
     events: list[dict[str, Any]] = field(default_factory=list)
     programs: list[Any] = field(default_factory=list)
     safety: None = None
     inline: bool = True
+
+    @property
+    def line(self) -> Any:
+        """The line controller (the transfer kind's)."""
+        return self.transfer.line
 
     @property
     def robots(self) -> list[SeamRobot]:
@@ -121,11 +145,9 @@ class InlineCell:
         return {s.spec.name: s.robot.program_duration_s() for s in self.stations}
 
     def analytic(self) -> tuple[float, dict[str, float]]:
-        """Tc = max(station times) + index time (the lecture notes' synchronous line), s."""
-        times = self.station_times_s()
-        breakdown = {f"{k}.station_s": v for k, v in times.items()}
-        breakdown["index_s"] = self.transfer.index_time_s
-        return max(times.values()) + self.transfer.index_time_s, breakdown
+        """The transfer kind's analytic cycle from the stations' planned times (intermittent:
+        Tc = max(station times) + index time, the lecture notes' synchronous line), s."""
+        return self.transfer.analytic(self.station_times_s())
 
 
 @dataclass(frozen=True)
@@ -247,25 +269,23 @@ def build_inline_cell(scenario: Scenario, recorder: Any = None) -> InlineCell:
     n_nests = len(cmap.nests)
     at_station = {nest: st.name for st, _, _, nest in made}
     nest_sigs = tuple(nest_signal(tf.name, k, at_station.get(k)) for k in range(n_nests))
-    transfer = builder(scenario, cmap, nest_sigs, plant)
+    transfer = builder(scenario, cmap, nest_sigs, plant, tuple(st.name for st, *_ in made))
     stations: list[StationParts] = []
     for st, robot, frame, nest in made:
         rm = maps[robot.name]
-        gauge = SeamGaugeIO(st.name, m, plant.d, tcp_site=rm.tcp_site, nest=nest,
-                            seam=robot.program.seam, tolerance_mm=st.tolerance_mm, parts=plant,
-                            log=log)
+        gauge = SeamGaugeIO(st.name, m, plant.d, tcp_site=rm.tcp_site,
+                            locate=lambda k=nest: plant.part_at(k), seam=robot.program.seam,
+                            tolerance_mm=st.tolerance_mm, parts=plant)
         ctrl = StationController(StationConfig(st.name, robot.name, transfer.ready,
                                                zone_of[st.name]))
         stations.append(StationParts(st, nest, robot, ctrl, gauge, frame))
     plant.blocks = [*transfer.blocks, *(s.gauge for s in stations)]
-    line = LineController(LineConfig(tf.name, tuple(s.spec.name for s in stations),
-                                     nest_sigs[0], nest_sigs[-1]))
     # Scan order: the transfer, the zones' arbiters, the stations, their robots, the line
     # (controllers.inline_line: no scan lost between a station's done and the next index).
     controllers = Controllers([*transfer.controllers,
                                *(ZoneArbiter(cfg) for cfg, *_ in zones.values()),
                                *(s.controller for s in stations), *(s.robot for s in stations),
-                               line])
+                               transfer.line])
     image = SignalImage()
     plant.declare(image)
     controllers.declare(image)
@@ -274,7 +294,7 @@ def build_inline_cell(scenario: Scenario, recorder: Any = None) -> InlineCell:
     sim = Simulation(plant, image, servo, [controllers], scan_s=scenario.run.scan_s,
                      path_rate_hz=scenario.run.path_rate_hz, source=source,
                      watch=_watch(cmap), recorder=recorder, skip_quiescent=False)
-    return InlineCell(scenario, cmap, plant, image, controllers, sim, stations, transfer, line,
+    return InlineCell(scenario, cmap, plant, image, controllers, sim, stations, transfer,
                       [cfg for cfg, *_ in zones.values()], events, programs)
 
 

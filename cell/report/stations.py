@@ -37,7 +37,7 @@ def station_entry(cell: Any, st: Any, sim_time_s: float) -> dict[str, Any]:
         "robot": st.robot.name,
         "busy_share": busy / sim_time_s if sim_time_s > 0 else 0.0,
         "parts_done": done,
-        "parts_missed": 0,
+        "parts_missed": ctrl.parts_missed,
         "parts_rejected": rejected,
         "first_pass_yield": (done - rejected) / done if done else None,
         "seam_rms_mm": (float(np.sqrt(np.mean([r.rms_mm ** 2 for r in results])))
@@ -66,17 +66,20 @@ def _steady(starts: list[float]) -> float | None:
 
 
 def transfer_section(cell: Any, stations: dict[str, Any]) -> dict[str, Any]:
-    """`transfer`: `kind` and the kind's own figures (kind null: no transfer in this layout)."""
+    """`transfer`: `kind` and the kind's own figures (its builder's `figures`; kind null: no
+    transfer in this layout)."""
     if not getattr(cell, "inline", False):
         return {"kind": None}
+    return {"kind": cell.scenario.transfer.kind, **cell.transfer.figures(cell, stations)}
+
+
+def intermittent_figures(cell: Any, stations: dict[str, Any]) -> dict[str, Any]:
+    """The intermittent transfer's figures (see the module docstring)."""
     sc = cell.scenario
-    if sc.transfer.kind != "intermittent":
-        return {"kind": sc.transfer.kind, "name": sc.transfer.name}
     measured = {k: v["station_time_s"] for k, v in stations.items()}
     known = {k: v for k, v in measured.items() if v is not None}
     analytic, _ = cell.analytic()
     return {
-        "kind": "intermittent",
         "name": sc.transfer.name,
         "pitch_m": sc.transfer.pitch_m,
         "indexes": len(cell.line.index_times_s),

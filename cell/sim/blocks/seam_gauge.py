@@ -9,12 +9,13 @@ Hausdorff distance of bead and seam): the farthest sample from the seam, and the
 point (every `SEAM_STEP_M`) from the tcp's trace (a polyline through the samples), so a tcp that
 stops short of the seam's end, or skips part of it, deviates by the stretch it left out. A
 maximum beyond the station's tolerance rejects the part (scrapped, reason `seam_deviation`). Input `<st>.part_rejected`: the
-part now resting at the nest carries a reject mark.
+part the station would work now carries a reject mark.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from collections.abc import Callable
 from typing import Any, Protocol
 
 import mujoco
@@ -43,11 +44,8 @@ def distance_to_polyline(points: np.ndarray, trace: np.ndarray) -> np.ndarray:
     return np.min(np.linalg.norm(points[:, None, :] - foot, axis=2), axis=1)
 
 
-class PartsAtNests(Protocol):
+class PartRejection(Protocol):
     """The plant's part accounting, as the gauge needs it."""
-
-    def part_at(self, nest: int) -> tuple[Part, int] | None:
-        """The live part resting at nest `nest` and its MuJoCo body id, if any."""
 
     def reject(self, t: float, part: Part, reason: str, detail: str) -> None:
         """Scrap `part` with `reason` (it rides on to the unloader)."""
@@ -71,17 +69,18 @@ class _Trace:
 
 
 class SeamGaugeIO(DeviceIO):
-    """The gauge of station `name`: its robot's tcp site, its nest, seam and tolerance (mm)."""
+    """The gauge of station `name`: its robot's tcp site, where it finds the part it works
+    (`locate`: the live part and its MuJoCo body, e.g. the one resting at the station's nest),
+    the seam and the tolerance (mm)."""
 
     def __init__(self, name: str, m: mujoco.MjModel, d: mujoco.MjData, *, tcp_site: int,
-                 nest: int, seam: SeamPath, tolerance_mm: float, parts: PartsAtNests,
-                 log: Any) -> None:
+                 locate: Callable[[], tuple[Part, int] | None], seam: SeamPath,
+                 tolerance_mm: float, parts: PartRejection) -> None:
         self.name = name
         self.m, self.d = m, d
-        self.tcp_site, self.nest, self.seam = tcp_site, nest, seam
+        self.tcp_site, self.locate, self.seam = tcp_site, locate, seam
         self.tolerance_mm = tolerance_mm
         self.parts = parts
-        self.log = log
         self.results: list[SeamResult] = []
         self._trace: _Trace | None = None
         self._sig_on, self._sig_rejected = f"{name}.process_on", f"{name}.part_rejected"
@@ -91,7 +90,7 @@ class SeamGaugeIO(DeviceIO):
         return station_signals(self.name)
 
     def read(self, t: float, image: SignalImage) -> None:
-        here = self.parts.part_at(self.nest)
+        here = self.locate()
         image[self._sig_rejected] = here is not None and here[0].state == SCRAPPED
         on = image[self._sig_on] is True
         if on and self._trace is None and here is not None:

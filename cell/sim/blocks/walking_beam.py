@@ -23,7 +23,7 @@ from cell.io_decl import SignalDecl
 from cell.io_inline import walking_beam_signals
 from cell.signals import SignalImage
 from cell.sim.blocks.base import DeviceIO, SensorFrame
-from cell.trajectory.trapezoid import TrapezoidalProfile
+from cell.trajectory.trapezoid import TrapezoidalProfile, minimum_durations
 
 LIMIT_TOL_M = 0.0005      # a limit switch closes within 0.5 mm of the axis's end (chosen)
 
@@ -109,7 +109,6 @@ def index_time_s(pitch_m: float, lift_m: float, speed_mps: float, accel_mps2: fl
     """The beam's motion time of one index (s): lift, advance, lower, each a rest-to-rest
     trapezoid (cell.trajectory.trapezoid.minimum_durations); the return runs while the
     stations work."""
-    from cell.trajectory.trapezoid import minimum_durations
     h = BEAM_DROP_M + lift_m
     t_lift = float(minimum_durations(np.array([h]), np.array([lift_speed_mps]),
                                      np.array([accel_mps2]))[0])
