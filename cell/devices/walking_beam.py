@@ -53,8 +53,9 @@ BEAM_RGBA = (0.85, 0.55, 0.10, 1.0)
 STOP_RGBA = (0.15, 0.15, 0.15, 1.0)
 
 
-def build_walking_beam(n_nests: int, pitch_m: float, height_m: float, part_size_m: tuple,
-                       lift_m: float) -> mujoco.MjSpec:
+def build_walking_beam(n_nests: int = 5, pitch_m: float = 0.6, height_m: float = 0.5,
+                       part_size_m: tuple = (0.2, 0.16, 0.05),
+                       lift_m: float = 0.02) -> mujoco.MjSpec:
     """The walking beam for `n_nests` nests at `pitch_m`, rests at `height_m`, for a box part of
     `part_size_m` (x, y, z edges, m), lifting the parts `lift_m` above the rests."""
     spec = new_device_spec("walking_beam")
@@ -108,11 +109,12 @@ def build_walking_beam(n_nests: int, pitch_m: float, height_m: float, part_size_
                           pos=[cx, 0.0, BEAM_PIN_HEIGHT_M / 2],
                           size=[STOP_HALF_THICK_M, BEAM_HALF_WIDTH_M, BEAM_PIN_HEIGHT_M / 2],
                           rgba=list(STOP_RGBA))
-    for joint in ("advance", "lift"):
+    for joint, travel in (("advance", pitch_m), ("lift", BEAM_DROP_M + lift_m)):
         spec.add_actuator(name=joint, target=joint, trntype=mujoco.mjtTrn.mjTRN_JOINT,
                           gaintype=mujoco.mjtGain.mjGAIN_FIXED, gainprm=[BEAM_KP_N_M] + [0] * 9,
                           biastype=mujoco.mjtBias.mjBIAS_AFFINE,
                           biasprm=[0.0, -BEAM_KP_N_M, -BEAM_KV_NS_M] + [0] * 7,
+                          ctrlrange=[0.0, travel], ctrllimited=True,
                           forcerange=[-BEAM_FORCE_N, BEAM_FORCE_N], forcelimited=True)
         spec.add_sensor(name=f"{joint}_pos", type=mujoco.mjtSensor.mjSENS_JOINTPOS,
                         objname=joint, objtype=mujoco.mjtObj.mjOBJ_JOINT)
