@@ -11,6 +11,7 @@ Robots on a continuous line share no zone: each works only inside its own tracki
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -64,12 +65,20 @@ class TrackingStationParts:
 
 @dataclass
 class ContinuousTransfer:
-    """The belt's plant block and the line's analytic figures (cell.report.tracking)."""
+    """The continuous transfer as the in-line cell sees a transfer kind (cell.compose.inline's
+    TransferBuild): its plant block (the belt), no controllers of its own (the belt never stops,
+    the loader is geared to it), no line controller, its report figures (cell.report.tracking)."""
     blocks: list[Any]
     controllers: list[Any]
     belt: TrackingBeltIO
-    index_time_s: float = 0.0
     ready: str = ""
+    line: Any = None
+    index_time_s: float = 0.0
+
+    def figures(self, cell: Any, stations: dict[str, Any]) -> dict[str, Any]:
+        """The `transfer` section's continuous figures (`kind` is added by the report)."""
+        from cell.report.tracking import continuous_transfer
+        return {k: v for k, v in continuous_transfer(cell).items() if k != "kind"}
 
 
 @dataclass
@@ -112,20 +121,15 @@ class _Program:
     points: dict[str, np.ndarray]
 
 
-class _TrackedPart:
-    """The seam gauge's view of the part a station's robot tracks (cell.sim.blocks.seam_gauge)."""
-
-    def __init__(self, plant: ContinuousPlant, servo: TrackingServo) -> None:
-        self.plant, self.servo = plant, servo
-
-    def part_at(self, nest: int) -> tuple[Part, int] | None:
-        part = self.plant.part_by_latch(self.servo.part) if self.servo.part >= 0 else None
+def tracked_part(plant: ContinuousPlant, servo: TrackingServo
+                 ) -> Callable[[], tuple[Part, int] | None]:
+    """Where the seam gauge finds the part it measures: the one the station's robot tracks."""
+    def locate() -> tuple[Part, int] | None:
+        part = plant.part_by_latch(servo.part) if servo.part >= 0 else None
         if part is None or part.where != "line":
             return None
-        return part, self.plant.body_of(part)
-
-    def reject(self, t: float, part: Part, reason: str, detail: str) -> None:
-        self.plant.reject(t, part, reason, detail)
+        return part, plant.body_of(part)
+    return locate
 
 
 def belt_frame(scenario: Scenario) -> BeltFrame:
@@ -220,9 +224,9 @@ def build_continuous_cell(scenario: Scenario, recorder: Any = None) -> Continuou
     stations: list[TrackingStationParts] = []
     for st, servo, ctrl in made.values():
         rm = cmap.robots[robots[st.robot][0]]
-        gauge = SeamGaugeIO(st.name, m, plant.d, tcp_site=rm.tcp_site, nest=-1,
-                            seam=seam_path(seams[st.seam]), tolerance_mm=st.tolerance_mm,
-                            parts=_TrackedPart(plant, servo), log=log)
+        gauge = SeamGaugeIO(st.name, m, plant.d, tcp_site=rm.tcp_site,
+                            locate=tracked_part(plant, servo), seam=seam_path(seams[st.seam]),
+                            tolerance_mm=st.tolerance_mm, parts=plant)
         probe = TrackingProbe(m, plant.d, rm.tcp_site, servo,
                               lambda i, p=plant: p.body_of(p.part_by_latch(i)),
                               tf.sync_tolerance_mm / 1000.0)
@@ -251,8 +255,9 @@ def build_continuous_cell(scenario: Scenario, recorder: Any = None) -> Continuou
                      recorder=recorder, io_blocks=[s.probe for s in stations],
                      skip_quiescent=False)
     transfer = ContinuousTransfer([belt], [], belt)
-    return ContinuousCell(scenario, cmap, plant, image, controllers, sim, stations, transfer,
-                          None, [], events, programs, rails=rails)
+    return ContinuousCell(scenario=scenario, cmap=cmap, plant=plant, image=image,
+                          controllers=controllers, sim=sim, stations=stations, transfer=transfer,
+                          zones=[], events=events, programs=programs, rails=rails)
 
 
 def servos_in_robot_order(stations: list[TrackingStationParts],
