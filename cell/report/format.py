@@ -112,6 +112,10 @@ def _print_line(con: Console, r: dict[str, Any]) -> None:
                   _fmt(st["seam_max_mm"], digits=3), _fmt(st["zone_wait_s"]))
     con.print(t)
     tf = r["transfer"]
+    if tf.get("kind") == "continuous":
+        from cell.report.tracking import continuous_lines
+        for line in continuous_lines(tf):
+            con.print(line)
     if tf.get("kind") == "intermittent":
         con.print(f"transfer {tf['name']} intermittent: {tf['indexes']} indexes, index time "
                   f"{_fmt(tf['index_time_s'], ' s')} (motion {_fmt(tf['index_time_analytic_s'], ' s')}),"

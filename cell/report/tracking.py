@@ -98,3 +98,20 @@ def continuous_transfer(cell: Any) -> dict[str, Any]:
         stations={s.spec.name: s.controller.report() for s in cell.stations},
         probes={s.spec.name: s.probe.report() for s in cell.stations},
         analytic=cell.tracking_analytic())
+
+
+def continuous_lines(tf: dict[str, Any]) -> list[str]:
+    """The text report's lines for a continuous `transfer` section."""
+    est = tf["analytic"]
+    missed = ", ".join(f"{st} {v['parts_missed']}" + (
+        " (" + ", ".join(f"{c} {n}" for c, n in v["missed_by_cause"].items() if n) + ")"
+        if v["parts_missed"] else "") for st, v in tf["per_station"].items())
+    return [f"transfer {tf['name']} continuous at {tf['speed_mps']:g} m/s, {tf['baseline']} "
+            f"baseline: {tf['parts_latched']} parts latched, belt {tf['belt_travel_m']:.2f} m "
+            f"({tf['encoder_count']} counts of {tf['encoder_resolution_m'] * 1000:g} mm); in sync "
+            f"after {tf['sync_time_mean_s']:.2f} s (max {tf['sync_time_max_s']:.2f} s), tracking "
+            f"error RMS {tf['tracking_rms_mm']:.2f} mm, max {tf['tracking_max_mm']:.2f} mm",
+            f"missed parts {tf['parts_missed']}: {missed}",
+            f"analytic speed / pitch = {est['parts_per_s']:.4f} parts/s, holds up to "
+            f"{est['holds_up_to_mps']:.4f} m/s ({est['limited_by']}: its {est['limit']})"
+            + ("" if est["holds"] else " - NOT at this speed")]
