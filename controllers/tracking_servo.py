@@ -105,7 +105,6 @@ class TrackingServo:
         self._count0 = 0          # encoder count at the part's latch
         self._u_latch = 0.0       # part position at the latch, m
         self._u0 = 0.0            # part position at the sync start, m
-        self.parts_worked = 0
         self.cycle_times_s: list[float] = []   # sync start to back home, per part worked
 
     # ------------------------------------------------------------------ the part, from the encoder
@@ -269,8 +268,6 @@ class TrackingServo:
             return self.q_setpoint.copy()
         tp = t - self.t_engage_s
         phase = self._phase_at(tp)
-        if phase == RETURN and self.phase == WORK:
-            self.parts_worked += 1
         if phase == RETURN and tp >= self.sync_s + self.path.duration_s + self.return_s:
             self.cycle_times_s.append(tp)
             self.phase, self.part = IDLE, -1

@@ -85,6 +85,7 @@ class TrackingStation(RunsTable):
         self.pending: deque[tuple[int, int]] = deque()   # (latch index, latched count)
         self.latched = 0
         self.outcomes: dict[int, str] = {}               # latch index -> done | missed cause
+        self.missed_log: list[tuple[int, str]] = []      # (latch index, cause), in order
         self.missed: Counter[str] = Counter()
         self.done = 0
         self.alarm_reason = ""
@@ -162,6 +163,7 @@ class TrackingStation(RunsTable):
     def _miss(self, part: int, cause: str) -> None:
         self.outcomes[part] = cause
         self.missed[cause] += 1
+        self.missed_log.append((part, cause))
 
     def _start(self, image: Any) -> None:
         part, count = self.pending.popleft()

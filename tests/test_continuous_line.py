@@ -18,7 +18,6 @@ from __future__ import annotations
 import dataclasses
 import math
 
-import numpy as np
 import pytest
 from cli_helpers import check_edited_scenario
 

@@ -16,7 +16,7 @@ import pytest
 
 from controllers.tracking_servo import MIN_BLEND_S
 from controllers.tracking_station import DONE
-from controllers.tracking_window import MISSED_NO_FIT, TrackingWindow
+from controllers.tracking_window import MISSED_NO_FIT, MISSED_WINDOW_END, TrackingWindow
 from tests.tracking_bench import RAIL_LENGTH_M, SCAN_S, BenchStation, build_bench
 
 DESCENT_S = 2.0 * math.sqrt(0.05 / 2.0)
@@ -112,3 +112,31 @@ def test_moving_baseline_carriage_rides_with_the_part():
     assert c[-1, 0] - c[0, 0] == pytest.approx(0.1 * (engaged_s(0.1) - MIN_BLEND_S), abs=0.02)
     assert c[:, 0].max() < RAIL_LENGTH_M
     assert b.probes[0].report()["tracking_max_mm"] < 1.0
+
+
+def test_crossing_the_window_end_stops_the_robot_with_an_alarm():
+    """A station told the work takes 1 s (it takes 3.1 s) starts a part it cannot finish at
+    0.2 m/s: the part crosses the 0.35 m end limit with the robot on it, the station raises its
+    alarm and misses the part (`window_end`), and the robot holds still in MuJoCo while the belt
+    carries the part on."""
+    b = build_bench([BenchStation("st1", 0.0, WINDOW)], speed_mps=0.2, pitch_m=0.8137,
+                    n_parts=1, first_part_x_m=-1.0)
+    st, servo = b.stations[0], b.servos[0]
+    servo.engaged_s = lambda u, v: 1.0
+    tcp = b.m.site("r0/torch_tcp").id
+    seen = []
+
+    def watch(bench, t):
+        if st.state == "alarm":
+            seen.append((t, bench.d.site_xpos[tcp].copy(), float(bench.d.xpos[bench.parts[0]][0])))
+
+    b.on_scan.append(watch)
+    b.run((0.0 + WINDOW.end_m + 1.0) / 0.2 + 1.0)
+    assert st.outcomes == {0: MISSED_WINDOW_END}
+    assert b.image["st1.window_alarm"] is True and servo.phase == "stopped"
+    t0, p0, x0 = seen[0]
+    # the station stands at x = 0: the part's true x is its u when the alarm is raised
+    assert x0 == pytest.approx(WINDOW.end_m, abs=0.2 * SCAN_S + 0.002)
+    late = [(t, p, x) for t, p, x in seen if t > t0 + 0.5]
+    assert np.linalg.norm(late[-1][1] - late[0][1]) < 1e-4        # the tcp stays put
+    assert late[-1][2] - late[0][2] == pytest.approx(0.2 * (late[-1][0] - late[0][0]), rel=0.02)

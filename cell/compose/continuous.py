@@ -235,12 +235,12 @@ def build_continuous_cell(scenario: Scenario, recorder: Any = None) -> Continuou
     seen: dict[str, int] = {s.spec.name: 0 for s in stations}
 
     def missed() -> list[tuple[int, str, str]]:
+        """The parts the stations missed since the last scan: (latch index, station, cause)."""
         out = []
         for s in stations:
-            miss = [(p, o) for p, o in s.controller.outcomes.items() if o != "done"]
-            for p, cause in miss[seen[s.spec.name]:]:
-                out.append((p, s.spec.name, cause))
-            seen[s.spec.name] = len(miss)
+            log = s.controller.missed_log
+            out += [(p, s.spec.name, cause) for p, cause in log[seen[s.spec.name]:]]
+            seen[s.spec.name] = len(log)
         return out
 
     plant.missed = missed

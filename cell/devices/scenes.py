@@ -1,7 +1,7 @@
 """The `scene.xml` of the devices built in code: the builder's default model on a floor, lit.
 
-The fence, the light curtain, the floor mat, the rail, the walking beam and the sealing nozzle
-have one source, their MjSpec builder in
+The fence, the light curtain, the floor mat, the rail, the walking beam, the sealing nozzle and
+the tracking belt have one source, their MjSpec builder in
 `cell/devices/` (the scenario sets their size, so an XML file could hold only one of them); their
 `models/<device>/scene.xml` is written from it, to look at the device alone (`mujoco-studio`,
 `python -m mujoco.viewer`). Rewrite them after changing a builder:
@@ -22,6 +22,7 @@ from cell.devices.floor_mat import build_floor_mat
 from cell.devices.light_curtain import build_light_curtain
 from cell.devices.nozzle import build_nozzle
 from cell.devices.rail import build_rail
+from cell.devices.tracking_belt import build_tracking_belt
 from cell.devices.walking_beam import build_walking_beam
 from cell.errors import ModelError
 from cell.paths import MODELS_DIR
@@ -33,6 +34,7 @@ BUILT_IN_CODE: dict[str, Callable[[], mujoco.MjSpec]] = {
     "rail": build_rail,
     "walking_beam": build_walking_beam,
     "nozzle": build_nozzle,
+    "tracking_belt": build_tracking_belt,
 }
 # The scene around a device, as in every models/<device>/scene.xml: 5 ms implicitfast steps, a
 # directional light from above, a 10 m x 10 m floor.

@@ -41,10 +41,11 @@ def belt_half_width_m(part_width_m: float) -> float:
     return part_width_m / 2 + GUIDE_GAP_M + 2 * GUIDE_HALF_WIDTH_M
 
 
-def build_tracking_belt(length_m: float, height_m: float, part_width_m: float,
-                        speed_mps: float, sync_m: float) -> mujoco.MjSpec:
+def build_tracking_belt(length_m: float = 2.4, height_m: float = 0.5, part_width_m: float = 0.16,
+                        speed_mps: float = 0.06, sync_m: float = 0.3) -> mujoco.MjSpec:
     """The belt from load (x = 0) to unload (x = `length_m`) with its top at `height_m`, wide
-    enough for parts `part_width_m` wide, running at `speed_mps`, its sync eye at `sync_m`."""
+    enough for parts `part_width_m` wide, running at `speed_mps`, its sync eye at `sync_m`
+    (defaults: scenarios/in_line_continuous.toml's)."""
     spec = new_device_spec("tracking_belt")
     collision, visual = spec.find_default("collision"), spec.find_default("visual")
     box = mujoco.mjtGeom.mjGEOM_BOX
