@@ -35,6 +35,15 @@ DURATION_S = 20.0
     ((('kind = "intermittent"', 'kind = "shuttle"'),), ("transfer.kind", "intermittent")),
     ((("[transfer]", '[conveyor]\nname = "cv1"\n\n[transfer]'),), ("conveyor", "in_line")),
     ((('layout = "in_line"', 'layout = "robot_centred"'),), ("transfer", "in_line")),
+    ((("size_m = [0.20, 0.16, 0.05]", "size_m = [0.20, 0.10, 0.05]"),), ("part.size_m", "wide")),
+    ((('shape = "box"', 'shape = "cylinder"'),
+      ("size_m = [0.20, 0.16, 0.05]", "size_m = [0.16, 0.05]")), ("part.shape", "box")),
+    ((("base_xyz = [-0.6, -0.60, 0.45]", "base_xyz = [-0.6, -0.05, 0.45]"),),
+     ("robots[0].base_xyz", "overlaps transfer tf1")),
+    ((("base_xyz = [0.6, -0.60, 0.45]", "base_xyz = [-0.4, -0.60, 0.45]"),),
+     ("robots[1].base_xyz", "overlaps robot r1")),
+    ((("base_xyz = [-0.6, -0.60, 0.45]", "base_xyz = [-0.6, -1.90, 0.45]"),),
+     ("stations[0].seam", "out of reach")),
 ])
 def test_a_bad_in_line_key_is_one_line_naming_it(edits, words, tmp_path, capsys):
     check_edited_scenario(BASE, edits, words, tmp_path, capsys)

@@ -25,7 +25,7 @@ from cell.build.inline_model import InlineMap, compile_inline, world_T_transfer
 from cell.build.program import robot_base
 from cell.compose.cell import robot_limits
 from cell.compose.robots import RobotGroup
-from cell.errors import ScenarioError
+from cell.errors import CellError, ScenarioError
 from cell.io_inline import nest_signal
 from cell.report.stations import intermittent_figures
 from cell.kinematics.robot_kinds import kind_robot
@@ -264,6 +264,11 @@ def build_inline_cell(scenario: Scenario, recorder: Any = None) -> InlineCell:
         robot = SeamRobot(rs.name, dh, vmax, amax, home_of[rs.name], program, frame,
                           tcp_speed_mps=rs.tcp_speed_mps, tcp_accel_mps2=rs.tcp_accel_mps2,
                           path_rate_hz=scenario.run.path_rate_hz, zones=own)
+        try:   # every station's program planned once: its approach within reach
+            robot.plan(0.0, robot.q_home)
+        except CellError as exc:
+            key = f"stations[{[s.name for s in scenario.stations].index(st.name)}].seam"
+            raise ScenarioError(f"{source}: {key}: {exc}") from None
         made.append((st, robot, frame, nest))
         programs.append(_Program(dh, {"home": home_of[rs.name]}))
     n_nests = len(cmap.nests)
