@@ -64,6 +64,13 @@ class FixedPartFrame:
 
 
 @dataclass(frozen=True)
+class SeamRobotConfig:
+    """A station robot by name, and the station it works at."""
+    name: str
+    station: str
+
+
+@dataclass(frozen=True)
 class StationProgram:
     """What a station's robot does on each part (part frame, m, m/s)."""
     station: str
@@ -98,6 +105,7 @@ class SeamRobot:
                  tcp_speed_mps: float, tcp_accel_mps2: float, path_rate_hz: float,
                  zones: dict[str, tuple[np.ndarray, np.ndarray]] | None = None) -> None:
         self.name = name
+        self.config = SeamRobotConfig(name, program.station)
         self.robot = robot
         self.vmax = np.broadcast_to(np.asarray(vmax, float), (robot.n,)).copy()
         self.amax = np.broadcast_to(np.asarray(amax, float), (robot.n,)).copy()
@@ -121,6 +129,7 @@ class SeamRobot:
         self.start_prev = False
         self.started_at: float | None = None
         self.t_last = 0.0
+        self.busy_s = 0.0                   # time the program ran, s
         self.jobs_completed = 0
         self.unreachable_points = 0         # seam points out of reach, over every run
         self.planned_unreachable = 0        # ... of the last plan
@@ -260,6 +269,7 @@ class SeamRobot:
         self.t_last = t
         if not self.busy:
             return self.q_setpoint.copy()
+        self.busy_s += dt
         phase = self.phases[self.phase_index]
         k = int(round((t - self.phase_t0) * self.rate_hz))
         self.process_on = phase.process and k < len(phase.q) - 1
@@ -292,6 +302,12 @@ class SeamRobot:
         self.process_on = phase.process
         self.q_setpoint = phase.q[0]
         return self.q_setpoint.copy()
+
+    def time_by_category(self) -> dict[str, float]:
+        """Seconds the robot ran its program (busy) and stood at home (idle), to the last
+        path update."""
+        return {"busy": self.busy_s, "idle": max(0.0, self.t_last - self.busy_s),
+                "blocked": 0.0, "starved": 0.0}
 
     @property
     def moving(self) -> bool:

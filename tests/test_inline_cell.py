@@ -27,21 +27,23 @@ PROCESS_MPS, ACCEL_MPS2 = 0.10, 2.0
 INDEX_MOTION_S = (0.03 / 0.1 + 0.1 / 1.0) * 2 + (0.6 / 0.5 + 0.5 / 1.0)
 
 
+MOVING_MPS = 0.001     # the tcp site moves faster than 1 mm/s: the robot is running its program
+
+
 @pytest.fixture(scope="module")
 def run():
-    """Four parts through the line, with the tcp site's speed sampled from MuJoCo each scan
-    while st1's process is on."""
+    """Four parts through the line, with r1's tcp site speed sampled from MuJoCo every scan
+    (with st1's process output at that scan)."""
     scenario = scenario_with(load("in_line_intermittent"), PARTS, None, None)
     cell = build_cell(scenario)
     m, d = cell.cmap.model, cell.plant.d
     tcp = cell.cmap.robots[0].tcp_site
     v6 = np.zeros(6)
-    speeds: list[tuple[float, float]] = []
+    speeds: list[tuple[float, float, bool]] = []
 
     def sample(t: float) -> None:
-        if cell.image["st1.process_on"]:
-            mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_SITE, tcp, v6, 0)
-            speeds.append((t, float(np.linalg.norm(v6[3:]))))
+        mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_SITE, tcp, v6, 0)
+        speeds.append((t, float(np.linalg.norm(v6[3:])), bool(cell.image["st1.process_on"])))
 
     cell.sim.on_scan = sample
     report = run_cell(cell, scenario.run.parts, scenario.run.duration_s)
@@ -94,10 +96,40 @@ def test_the_process_is_on_for_the_seam_length_over_the_process_speed(run):
 
 def test_the_tcp_moves_at_the_process_speed_on_the_seam(run):
     _, _, speeds = run
-    # The cruise: away from the 0.05 s ramps at each end of every seam.
-    cruise = [v for (t, v), (t_prev, _) in zip(speeds[1:], speeds) if t - t_prev < 1.5 * SCAN_S]
-    middle = np.median(cruise)
-    assert middle == pytest.approx(PROCESS_MPS, rel=0.02)
+    on_seam = [v for _, v, process in speeds if process]
+    # The median: the cruise, away from the 0.05 s ramps at each end of every seam.
+    assert np.median(on_seam) == pytest.approx(PROCESS_MPS, rel=0.02)
+
+
+def test_the_station_time_is_the_time_the_tcp_site_moves_in_mujoco(run):
+    cell, report, speeds = run
+    # Stretches of motion of r1's tcp site (rests shorter than 0.2 s, at the fine points, kept
+    # inside): one per program run, from leaving home to being back.
+    runs, start, last = [], None, None
+    for t, v, _ in speeds:
+        if v > MOVING_MPS:
+            if start is not None and t - last > 0.2:
+                runs.append((start, last))
+                start = None
+            start = t if start is None else start
+            last = t
+    runs.append((start, last))
+    # The station's working spans from its state log (working -> done).
+    work, since = [], None
+    for t, name, value in cell.image.changes:
+        if name == "st1.state":
+            if value == "working":
+                since = t
+            elif since is not None:
+                work.append((since, t))
+                since = None
+    assert len(work) >= PARTS and len(runs) >= len(work)
+    for (w0, w1), (m0, m1) in zip(work, runs):
+        # The tcp starts moving at the scan the station starts the robot; the station is done
+        # a scan after the joints are within 1 mrad of home, which MuJoCo's servos close in
+        # under 0.2 s more (the tcp still creeping faster than 1 mm/s until then).
+        assert m0 - w0 == pytest.approx(0.0, abs=2 * SCAN_S)
+        assert w1 - 2 * SCAN_S <= m1 <= w1 + 0.2
 
 
 def test_every_station_works_every_part_and_its_seam_stays_in_tolerance(run):
