@@ -1,6 +1,7 @@
 """Seam quality measured in MuJoCo on the in-line line: a seam moved off the robot's reachable
-area, or a tolerance tighter than the parts' registration, rejects the parts with the reason,
-and a rejected part is not worked again downstream.
+area, a part pushed off its registered place, or a tolerance tighter than the parts'
+registration, rejects the parts with the reason, and a rejected part is not worked again
+downstream.
 
 The seam gauge takes the tcp site and the part body from MjData (cell.sim.blocks.seam_gauge);
 the figures compared are the robot's reach (arm6: shoulder to wrist centre 0.85 m at most,
@@ -12,6 +13,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import mujoco
 import numpy as np
 import pytest
 
@@ -77,3 +79,24 @@ def test_a_tolerance_below_the_registration_clearance_rejects_and_st2_skips(tmp_
     skipped = next(s.controller for s in cell.stations if s.spec.name == "st2").parts_skipped
     assert skipped >= 1
     assert report["parts_scrapped"] == st1["parts_rejected"]
+
+
+def test_a_part_displaced_on_its_nest_is_measured_off_the_seam_and_rejected():
+    """The gauge measures in the part's own frame from MjData: a part pushed 3 mm across the
+    line on its nest after it was registered (the robot traces the nest's nominal seam) sits
+    3 mm off the seam's lines along x, more than the 1.5 mm tolerance."""
+    scenario = scenario_with(load("in_line_intermittent"), 0, DURATION_S, None)
+    cell = build_cell(scenario)
+    sim, d = cell.sim, cell.plant.d
+    while cell.image["st1.state"] != "working":
+        sim.advance(sim.t + 0.01)
+    part, _ = cell.plant.part_at(1)
+    adr = int(cell.cmap.part_qpos[part.body])
+    d.qpos[adr + 1] += 0.003
+    mujoco.mj_forward(cell.cmap.model, d)
+    report = run_cell(cell, 0, DURATION_S)
+    first = next(s.gauge for s in cell.stations if s.spec.name == "st1").results[0]
+    assert first.part == part.id and first.rejected
+    assert 3.0 - 0.6 < first.max_mm < 3.0 + 0.6     # the shift, give or take the registration
+    assert report["scrapped"][0] == {"part": part.id, "reason": "seam_deviation"}
+    assert report["stations"]["st1"]["parts_rejected"] == 1
