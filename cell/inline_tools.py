@@ -3,8 +3,9 @@
 `check_inline` composes the whole cell as a run would and plans every station's program once
 from home (an approach point out of reach is an error; seam points out of reach are counted:
 those parts will be rejected by the seam gauge). `describe_inline` prints the transfer's, the
-line's and each station's state table (and the arbiters of shared zones), then each station
-robot's program with the planned time of every move, then the analytic estimate.
+line's and each station's state table (and the arbiters of shared zones), the station robots'
+program table, then each station robot's program with the planned time of every move, then the
+analytic estimate.
 """
 
 from __future__ import annotations
@@ -61,7 +62,8 @@ def describe_inline(scenario: Scenario) -> str:
     header = (f"{scenario.source}: {scenario.name}, transfer {scenario.transfer.kind}, "
               f"PLC scan {scenario.run.scan_s * 1000:g} ms, robot path rate "
               f"{scenario.run.path_rate_hz:g} Hz")
-    tables = [item.describe() for item in cell.controllers.items if hasattr(item, "describe")]
+    tables = list(dict.fromkeys(item.describe() for item in cell.controllers.items
+                                if hasattr(item, "describe")))   # the robots' program table once
     rate = scenario.run.path_rate_hz
     programs = []
     for st, phases in _plans(cell):

@@ -56,4 +56,6 @@ def seam_robot_signals(robot: str, zones: tuple[str, ...] = ()) -> tuple[SignalD
         SignalDecl(f"{p}.fault", "DI", False, "the robot stopped on a fault"),
         SignalDecl(f"{p}.fault_reason", "INT", "", "why the robot faulted"),
         SignalDecl(f"{p}.at_home", "DI", False, "measured joints at the home point"),
+        SignalDecl(f"{p}.state", "INT", "home", "the program's move (home, to_approach, "
+                   "approach, seam, depart, to_home, faulted)"),
     ) + tuple(SignalDecl(f"{p}.in_zone.{z}", "DI", False, f"robot inside zone {z}") for z in zones)

@@ -3,7 +3,8 @@
 Interface (signals prefixed by the robot's name, here r1; the process output by the station's):
   reads  r1.start (rising edge starts the program);
   writes r1.busy, r1.done (from the program's end until the next start), r1.fault,
-         r1.fault_reason, r1.at_home, st1.process_on (while the tcp is on the seam),
+         r1.fault_reason, r1.at_home, r1.state (the program's move, `PROGRAM_TABLE`),
+         st1.process_on (while the tcp is on the seam),
          r1.in_zone.<zone> (the tcp or the flange inside the zone's box, from FK of the measured
          joints).
 The program, planned whole at the start from the current setpoint: a joint move from home to the
@@ -33,11 +34,51 @@ from cell.kinematics.ik_pieper_path import ik_pieper_path
 from cell.trajectory import joint_move
 from cell.trajectory.seam_path import SeamPath
 from cell.trajectory.trapezoid import TrapezoidalProfile
+from controllers.table import State, Table, Transition, format_table
 
 # In position at the end of the approach (before the process starts) and at home, rad.
 IN_POSITION_TOL_RAD = 0.001
 # Settling allowed at a fine point before the program faults, s.
 SETTLE_TIMEOUT_S = 2.0
+
+
+# The program's moves as a table (what `workcell sequence` prints and the timeline's robot lane
+# reads): each phase runs on to the next when its last path point is sent, a fine point (the
+# approach's end, home) when the measured joints are within IN_POSITION_TOL_RAD of it.
+PROGRAM_TABLE = Table(
+    name="station robot program",
+    initial="home",
+    states=(
+        State("home", "idle", "at home, waiting for a start"),
+        State("to_approach", "busy", "joint move to above the seam's start"),
+        State("approach", "busy", "straight line down onto the seam's start (fine point)"),
+        State("seam", "busy", "tracing the seam at the process speed, process on"),
+        State("depart", "busy", "straight line up off the seam's end"),
+        State("to_home", "busy", "joint move home (fine point)"),
+        State("faulted", "blocked", "planning failed or a fine point not reached", final=True),
+    ),
+    transitions=(
+        Transition("home", "to_approach", "start", (), ("plan_program",)),
+        Transition("home", "faulted", "plan_failed", (), ()),
+        Transition("to_approach", "approach", "path_sent", (), ()),
+        Transition("approach", "seam", "in_position", (), ("process_on",)),
+        Transition("approach", "faulted", "settle_timeout", (), ()),
+        Transition("seam", "depart", "path_sent", (), ("process_off",)),
+        Transition("depart", "to_home", "path_sent", (), ()),
+        Transition("to_home", "home", "in_position", (), ("report_done",)),
+        Transition("to_home", "faulted", "settle_timeout", (), ()),
+    ),
+    events=("start", "plan_failed", "path_sent", "in_position", "settle_timeout"),
+)
+
+
+class ProgramStates:
+    """The program's table and its state signal, as a timeline lane reads a state machine."""
+
+    def __init__(self, state_signal: str) -> None:
+        self.table = PROGRAM_TABLE
+        self.state_signal = state_signal
+        self.conditions: dict[str, Any] = {}
 
 
 class PartFrame(Protocol):
@@ -138,6 +179,20 @@ class SeamRobot:
         self._sig = (f"{p}.start", f"{p}.busy", f"{p}.done", f"{p}.fault", f"{p}.fault_reason",
                      f"{p}.at_home", f"{program.station}.process_on")
         self._sig_zone = tuple((z, f"{p}.in_zone.{z}") for z in self.zones)
+        self.sm = ProgramStates(f"{p}.state")
+
+    timeline_role = "robot"    # its lane in the timeline (cell.timeline)
+
+    @property
+    def state(self) -> str:
+        """The program's state (`PROGRAM_TABLE`): home, a phase's name, or faulted."""
+        if self.fault:
+            return "faulted"
+        return self.phases[self.phase_index].name if self.busy else "home"
+
+    def describe(self) -> str:
+        """The program's table as text (what `workcell sequence` prints)."""
+        return format_table(PROGRAM_TABLE)
 
     # ------------------------------------------------------------------ signals
     def declare(self, image: Any) -> None:
@@ -147,7 +202,7 @@ class SeamRobot:
 
     def signals(self) -> tuple[str, ...]:
         """Every signal the robot reads or writes."""
-        return (*self._sig, *(sig for _, sig in self._sig_zone))
+        return (*self._sig, self.sm.state_signal, *(sig for _, sig in self._sig_zone))
 
     def scan(self, t: float, image: Any) -> None:
         """One PLC scan: a start edge plans and starts the program; outputs written."""
@@ -163,6 +218,7 @@ class SeamRobot:
         image[s_reason] = self.fault_reason
         image[s_home] = self.at_home()
         image[s_process] = self.process_on
+        image[self.sm.state_signal] = self.state
         if self._sig_zone:
             flags = self.in_zones()
             for zone, sig in self._sig_zone:

@@ -62,6 +62,7 @@ def test_sequence_prints_the_transfer_line_and_station_tables_and_programs(capsy
     out = capsys.readouterr().out
     for title in ("intermittent transfer: initial state at_rest", "line: initial state loading",
                   "station st1: initial state waiting_part", "station st2: initial state",
+                  "station robot program: initial state home",
                   "robot r1 at station st1", "robot r2 at station st2",
                   "Tc = max(station times) + index time"):
         assert title in out
