@@ -16,8 +16,15 @@ import numpy as np
 
 from cell.errors import ScenarioError
 
-# Tables of the machine-tending layouts that an in-line cell does not have.
-NOT_IN_LINE = ("conveyor", "machine", "machines", "pallet", "pallets", "rail", "robot")
+# Tables of the machine-tending layouts that an in-line cell does not have (its robots carry a
+# sealing nozzle, its parts come from the loader, it has no injected events).
+NOT_IN_LINE = ("conveyor", "machine", "machines", "pallet", "pallets", "rail", "robot", "gripper",
+               "faults", "events")
+# Tables a transfer kind does not use, by kind: the walking beam's loader fills the load nest at
+# every index, so it has no arrival schedule.
+NOT_WITH_KIND = {"intermittent": ("arrivals",)}
+# Keys of a [[robots]] table that belong to the machine-tending layouts.
+ROBOT_KEYS_NOT_IN_LINE = ("machines", "pallet", "rail", "approach_height_m", "motion")
 # The in-line cell's own tables.
 IN_LINE_ONLY = ("transfer", "stations", "seams")
 # A station's x_m lies on a nest within this, m.
@@ -55,6 +62,10 @@ def with_inline(scenario: Any, data: dict[str, Any], file: str) -> Any:
             what = "[[robots]] beside the transfer" if key == "robot" else "no such table"
             raise ScenarioError(f"{file}: {key}: not part of layout = \"in_line\"; expected "
                                 f"{what}")
+    for key in NOT_WITH_KIND.get(scenario.transfer.kind, ()):
+        if key in data:
+            raise ScenarioError(f"{file}: {key}: not used with transfer.kind = "
+                                f"\"{scenario.transfer.kind}\"; expected no [{key}] table")
     for key, what in (("transfer", "a [transfer] table"), ("robots", "[[robots]] tables"),
                       ("stations", "[[stations]] tables"), ("seams", "[[seams]] tables")):
         if key not in data or (key != "transfer" and not getattr(scenario, key)):
@@ -65,6 +76,11 @@ def with_inline(scenario: Any, data: dict[str, Any], file: str) -> Any:
     for name in ("robots", "stations", "seams"):
         _unique(getattr(scenario, name), name, file)
     robots = tuple(dataclasses.replace(r, model=r.kind) for r in scenario.robots)
+    for k, raw in enumerate(data["robots"]):
+        for key in ROBOT_KEYS_NOT_IN_LINE:
+            if key in raw:
+                raise ScenarioError(f"{file}: robots[{k}].{key}: not used by a station robot of "
+                                    "layout = \"in_line\"; expected no such key")
     for k, r in enumerate(robots):
         if r.kind != "arm6":
             raise ScenarioError(f"{file}: robots[{k}].kind: expected arm6 at an in-line station "
