@@ -11,11 +11,13 @@ index. A synchronous line's cycle is its slowest station's time plus the index t
 
 from __future__ import annotations
 
+import copy
 import math
 
 import mujoco
 import numpy as np
 import pytest
+from report_contract import schema_problems
 
 from cell.runner import build_cell, run_cell, scenario_with
 from cell.scenario import load
@@ -165,3 +167,17 @@ def test_the_beam_never_moves_while_a_robot_works(run):
     for a0, a1 in lifts:
         assert all(b1 <= a0 or b0 >= a1 for b0, b1 in work)
     assert not cell.sim.contacts.pairs
+
+
+@pytest.mark.parametrize("breakage", ["no bottleneck", "negative seam", "unknown station key"])
+def test_the_report_validates_and_a_broken_line_section_fails(run, breakage):
+    _, report, _ = run
+    assert schema_problems(report) == []
+    broken = copy.deepcopy(report)
+    if breakage == "no bottleneck":
+        del broken["transfer"]["bottleneck"]
+    elif breakage == "negative seam":
+        broken["stations"]["st1"]["seam_max_mm"] = -1.0
+    else:
+        broken["stations"]["st2"]["seam_mean_mm"] = 0.1
+    assert schema_problems(broken) != []
