@@ -248,8 +248,14 @@ class SeamRobot:
         up = R[:, 2] * -pr.approach_m                # back along the tool axis, part frame
         seam = pr.seam
         above_start, above_end = seam.start + up, seam.end + up
+        what = "the approach point above the seam's start"
         T_app = _poses([self.frame.at(t0)], R, above_start[None])[0]
-        q_app = self._ik_one(T_app, self.q_home, "the approach point above the seam's start")
+        q_app = self._ik_one(T_app, self.q_home, what)
+        # Where the part frame is when the joint move arrives (the same place for a part
+        # registered at its nest; a moving part's frame is asked at the arrival time).
+        t_arrive = t0 + (len(self._joint(q0, q_app)) - 1) / self.rate_hz
+        T_app = _poses([self.frame.at(t_arrive)], R, above_start[None])[0]
+        q_app = self._ik_one(T_app, q_app, what)
         to_app = self._joint(q0, q_app)
         t = t0 + (len(to_app) - 1) / self.rate_hz
         down, unreachable = self._line(t, above_start, seam.start, q_app, self.tcp_speed_mps)
