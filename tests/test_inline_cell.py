@@ -181,3 +181,30 @@ def test_the_report_validates_and_a_broken_line_section_fails(run, breakage):
     else:
         broken["stations"]["st2"]["seam_mean_mm"] = 0.1
     assert schema_problems(broken) != []
+
+
+def test_the_transfer_reports_each_stations_busy_share(run):
+    _, report, _ = run
+    tf, stations = report["transfer"], report["stations"]
+    assert tf["busy_share"] == {k: v["busy_share"] for k, v in stations.items()}
+    # Busy while working: the station time of each part done, and of the one it may be
+    # working on when the run stops.
+    for name, st in stations.items():
+        busy_s = st["busy_share"] * report["sim_time_s"]
+        done_s = st["station_time_s"] * st["parts_done"]
+        assert done_s - SCAN_S <= busy_s <= done_s + st["station_time_s"] + SCAN_S
+
+
+def test_a_part_knocked_off_the_line_is_scrapped_and_still_accounted_for():
+    scenario = scenario_with(load("in_line_intermittent"), 0, 4.0, None)
+    cell = build_cell(scenario)
+    cell.sim.advance(0.05)                       # part 0 on the load nest
+    part, _ = cell.plant.part_at(0)
+    adr = int(cell.cmap.part_qpos[part.body])
+    cell.plant.d.qpos[adr + 1] += 0.4            # pushed off the rails, beside the line
+    mujoco.mj_forward(cell.cmap.model, cell.plant.d)
+    report = run_cell(cell, 0, 4.0)
+    assert {"part": part.id, "reason": "fell_off_line"} in report["scrapped"]
+    counted = sum(report[k] for k in ("parts_completed", "parts_in_process", "parts_waiting",
+                                      "parts_scrapped", "parts_missed"))
+    assert counted == report["parts_released"] and report["parts_scrapped"] == 1

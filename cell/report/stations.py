@@ -6,9 +6,9 @@ done, missed and rejected, first-pass yield (parts done and not rejected there o
 the seam deviation over its parts (RMS over every part's RMS, the largest maximum; mm, from the
 seam gauge, cell.sim.blocks.seam_gauge), the measured station time (robot program, start to
 done, mean) and the zone waits. The intermittent transfer: the measured index time (the line's
-request to the parts in position, mean), the bottleneck station (the longest station time), the measured
-cycle (time between index requests, steady mean) and the analytic
-Tc = max(station times) + index time (element times: each station's planned program and the
+request to the parts in position, mean), each station's busy share (the line balance), the
+bottleneck station (the longest station time), the measured cycle (time between index
+requests, steady mean) and the analytic Tc = max(station times) + index time (element times: each station's planned program and the
 beam's trapezoids). A cell that is not in-line has an empty `stations` and `transfer.kind` null.
 """
 
@@ -87,6 +87,7 @@ def intermittent_figures(cell: Any, stations: dict[str, Any]) -> dict[str, Any]:
         "index_time_analytic_s": cell.transfer.index_time_s,
         "station_times_s": measured,
         "station_times_analytic_s": cell.station_times_s(),
+        "busy_share": {k: v["busy_share"] for k, v in stations.items()},
         "bottleneck": max(known, key=known.get) if known else None,
         "cycle_s": _steady(cell.line.cycle_starts_s),
         "analytic_cycle_s": analytic,

@@ -8,7 +8,8 @@ part accounting runs (`update_parts`: the loader puts a raw part on the load nes
 `<tf>.unload`: finished, or a scrapped part taken out), the controllers scan, then the blocks
 apply their outputs (`apply_outputs`). A part is at nest k when its centre, in the transfer's
 frame, lies within `NEST_CAPTURE_M` of the nest along the transfer and rests at the nest's
-height. Every released part is on the line (in process), finished or scrapped with its reason.
+height. Every released part is on the line (in process), finished or scrapped with its reason
+(`seam_deviation` by a station's gauge; `fell_off_line` for one found on the floor).
 """
 
 from __future__ import annotations
@@ -26,6 +27,8 @@ from cell.sim.parts import FINISHED, IN_PROCESS, SCRAPPED, Ledger, Part
 
 NEST_CAPTURE_M = 0.05      # a part within this of a nest along the transfer is at that nest
 REST_CAPTURE_M = 0.005     # ... and its centre within this of the resting height
+FELL_OFF = "fell_off_line"     # the scrap reason of a part that left the transfer
+FLOOR_Z_M = 0.10           # a part whose centre is below this has fallen to the floor
 
 
 class InlinePlant:
@@ -99,7 +102,15 @@ class InlinePlant:
             block.write(t, image, scan_s)
 
     def update_parts(self, t: float, image: Any, scan_s: float) -> None:
-        """The loader and the unloader on the rising edges of their commands."""
+        """The loader and the unloader on the rising edges of their commands; a part fallen
+        off the line is scrapped and taken out."""
+        for part in list(self.ledger.by_body.values()):
+            if self.d.xpos[self.cmap.part_bodies[part.body]][2] < FLOOR_Z_M:
+                self.reject(t, part, FELL_OFF, f"fell off the line at t = {t:.2f} s")
+                part.where = "out"
+                self._park(part.body)
+                self.ledger.retire(part)
+                self._at_cache = None
         tf = self._tf.name
         load, unload = image[f"{tf}.load"] is True, image[f"{tf}.unload"] is True
         if unload and not self._unload_prev:
