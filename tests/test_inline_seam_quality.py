@@ -100,3 +100,17 @@ def test_a_part_displaced_on_its_nest_is_measured_off_the_seam_and_rejected():
     assert 3.0 - 0.6 < first.max_mm < 3.0 + 0.6     # the shift, give or take the registration
     assert report["scrapped"][0] == {"part": part.id, "reason": "seam_deviation"}
     assert report["stations"]["st1"]["parts_rejected"] == 1
+
+
+def test_check_counts_the_seam_points_out_of_reach(tmp_path):
+    from cell.check import check_scenario
+    text = (SCENARIOS_DIR / "in_line_intermittent.toml").read_text().replace(
+        "{ kind = \"line\", to = [0.08, 0.0, 0.025] }", "{ kind = \"line\", to = [0.08, 0.9, 0.025] }")
+    path = tmp_path / "reach.toml"
+    path.write_text(text)
+    out = check_scenario(str(path))
+    line = next(row for row in out.splitlines() if "station st2" in row)
+    unreachable = int(line.split(", ")[-1].split()[0])
+    # the bead's 0.92 m at 0.1 m/s is 9.2 s of path points at 250 Hz; some are out of reach
+    assert 0 < unreachable < 9.3 * 250
+    assert "station st1 (r1): seam lid_round 413 mm at 100 mm/s, 0 seam points out of reach" in out
