@@ -118,6 +118,8 @@ BAD = [
      ("transfer.sync_sensor_m",)),
     ("pitch_under_part", (("pitch_m = 0.6 ", "pitch_m = 0.15 "),), ("transfer.pitch_m",)),
     ("baseline_kind", (('baseline = "stationary"', 'baseline = "flying"'),), ("transfer.baseline",)),
+    ("pedestal_on_belt", (("base_xyz = [-0.6, -0.60, 0.45]", "base_xyz = [-0.6, -0.20, 0.45]"),),
+     ("robots[0].base_xyz", "belt")),
     ("window_out_of_reach", (("window_max_start_m = -0.10", "window_max_start_m = 0.45"),
                              ("window_end_m = 0.25", "window_end_m = 0.8")),
      ("stations[0].window_max_start_m", "reach")),
@@ -129,7 +131,14 @@ def test_bad_continuous_keys_are_one_line_errors(case, edits, words, tmp_path, c
     check_edited_scenario("in_line_continuous", edits, words, tmp_path, capsys)
 
 
-def test_moving_baseline_rail_too_short_is_an_error(tmp_path, capsys):
-    check_edited_scenario("in_line_continuous_moving",
-                          (("rail_length_m = 1.0", "rail_length_m = 0.5"),),
-                          ("transfer.rail_length_m", "station st1"), tmp_path, capsys)
+MOVING_BAD = [
+    ("rail_too_short", (("rail_length_m = 1.0", "rail_length_m = 0.5"),),
+     ("transfer.rail_length_m", "station st1")),
+    ("rails_overlap", (("base_xyz = [1.2, -0.60, 0.45]", "base_xyz = [0.8, -0.60, 0.45]"),),
+     ("robots[1].base_xyz", "r1's rail")),
+]
+
+
+@pytest.mark.parametrize("case, edits, words", MOVING_BAD, ids=[b[0] for b in MOVING_BAD])
+def test_bad_moving_baseline_keys_are_one_line_errors(case, edits, words, tmp_path, capsys):
+    check_edited_scenario("in_line_continuous_moving", edits, words, tmp_path, capsys)

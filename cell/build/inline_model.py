@@ -16,19 +16,23 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from cell.build.assemble import (PEDESTAL_HALF_XY_M, _add_pedestal_robot, park_position,
-                                 part_half_extents, RAW_RGBA)
+from cell.build.assemble import (PEDESTAL_HALF_XY_M, RAW_RGBA, _add_pedestal_robot,
+                                 park_position, part_half_extents, polygons_overlap)
 from cell.build.cellmap import RobotMap, _id, _sensor_adr, _subtree
 from cell.build.frames import rot_z, yaw_quat
 from cell.devices import attach_device
 from cell.devices.nozzle import build_nozzle
-from cell.devices.walking_beam import build_walking_beam
-from cell.errors import ModelError
+from cell.devices.walking_beam import (MIN_PART_WIDTH_M, STOP_GAP_M, STOP_HALF_THICK_M,
+                                      build_walking_beam)
+from cell.errors import ModelError, ScenarioError
 from cell.scenario import Scenario
 from cell.scenario.inline_check import nest_count
 
 # Parts in the pool beyond one per nest: the one being loaded and one leaving (chosen).
 SPARE_PARTS = 2
+# The transfer's footprint reaches this far past the load and unload nests' parts, m (the
+# rails' overrun, cell.devices.walking_beam).
+TRANSFER_OVERRUN_M = 0.05
 
 
 def part_pool(scenario: Scenario) -> int:
@@ -59,8 +63,44 @@ def nest_poses(scenario: Scenario) -> list[np.ndarray]:
     return out
 
 
+def check_inline_layout(scenario: Scenario) -> None:
+    """ScenarioError naming the key when the part does not fit the walking beam (a box on both
+    rails, short enough for its stops within a pitch) or a robot's pedestal stands on the
+    transfer or on another's."""
+    file = scenario.source or scenario.name
+    part, tf = scenario.part, scenario.transfer
+    if part.shape != "box":
+        raise ScenarioError(f"{file}: part.shape: expected box (a part resting on the walking "
+                            f"beam's rails), got '{part.shape}'")
+    if part.size_m[1] < MIN_PART_WIDTH_M:
+        raise ScenarioError(f"{file}: part.size_m: expected a part at least "
+                            f"{MIN_PART_WIDTH_M * 1000:.0f} mm wide (its y edge) to rest on both "
+                            f"rails of the walking beam, got {part.size_m[1] * 1000:.0f} mm")
+    stops_m = part.size_m[0] + 4.0 * (STOP_GAP_M + 2.0 * STOP_HALF_THICK_M)
+    if stops_m >= tf.pitch_m:
+        raise ScenarioError(f"{file}: transfer.pitch_m: expected more than the part's length "
+                            f"with its locating stops ({stops_m:.3f} m), got {tf.pitch_m:g}")
+    half_x, half_y = part.size_m[0] / 2 + TRANSFER_OVERRUN_M, part.size_m[1] / 2
+    band = np.array([[-half_x, -half_y], [tf.length_m + half_x, -half_y],
+                     [tf.length_m + half_x, half_y], [-half_x, half_y]])
+    T = world_T_transfer(scenario)
+    band = band @ T[:2, :2].T + T[:2, 3]
+    h = PEDESTAL_HALF_XY_M
+    square = np.array([[-h, -h], [h, -h], [h, h], [-h, h]])
+    placed: list[tuple[str, np.ndarray]] = [(f"transfer {tf.name}", band)]
+    for k, rb in enumerate(scenario.robots):
+        mine = square + np.asarray(rb.base_xyz[:2], dtype=float)
+        for what, theirs in placed:
+            if polygons_overlap(mine, theirs):
+                raise ScenarioError(f"{file}: robots[{k}].base_xyz: robot {rb.name}'s pedestal at "
+                                    f"{list(rb.base_xyz)} overlaps {what} on the floor; expected "
+                                    "the footprints apart")
+        placed.append((f"robot {rb.name}'s pedestal", mine))
+
+
 def build_inline_spec(scenario: Scenario) -> mujoco.MjSpec:
     """The whole in-line cell as an MjSpec (not yet compiled)."""
+    check_inline_layout(scenario)
     run, tf = scenario.run, scenario.transfer
     spec = mujoco.MjSpec()
     spec.modelname = scenario.name

@@ -6,15 +6,21 @@ the loader sets the part down), parts `size_m[0]` long along the belt. The sync 
 past a just-loaded part's leading face, and the parts must not touch (pitch longer than a part).
 Each station's window (relative to its `x_m`) must be ordered, start where the part has already
 been latched, and end with the part's trailing face still on the belt before the unload end. With
-the moving baseline each robot's rail must carry it through the window, and two rails must not
-overlap along the line.
+the moving baseline each robot's rail must carry it through the window. On the floor, no robot's
+pedestal (or rail, with its end stops) may stand on the belt's footprint or on another robot's.
 """
 
 from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
+
+from cell.build.assemble import PEDESTAL_HALF_XY_M, polygons_overlap
 from cell.build.continuous_model import RAIL_HOME_M
+from cell.build.inline_model import world_T_transfer
+from cell.devices.rail import BEAM_HALF_WIDTH_M, BEAM_OVERRUN_M
+from cell.devices.tracking_belt import BELT_OVERRUN_M, belt_half_width_m
 from cell.errors import ScenarioError
 
 
@@ -55,18 +61,38 @@ def check_continuous(scenario: Any, file: str) -> None:
                 raise ScenarioError(f"{file}: transfer.rail_length_m: the rail of station "
                                     f"{st.name} must carry its robot through the window: expected "
                                     f"at least {need:g} m, got {tf.rail_length_m:g}")
-    if tf.baseline == "moving":
-        _rails_apart(scenario, file)
+    _footprints_apart(scenario, file)
 
 
-def _rails_apart(scenario: Any, file: str) -> None:
-    import numpy as np
+def _rectangle(x0: float, x1: float, half_y: float, T: np.ndarray, y0: float = 0.0) -> np.ndarray:
+    """Corners on the floor of x0..x1 along the transfer, y0 +- half_y across it."""
+    local = np.array([[x0, y0 - half_y], [x1, y0 - half_y], [x1, y0 + half_y], [x0, y0 + half_y]])
+    return local @ T[:2, :2].T + T[:2, 3]
+
+
+def _footprints_apart(scenario: Any, file: str) -> None:
+    """ScenarioError naming the robot's base_xyz when its pedestal (or its rail) overlaps the
+    belt's footprint or another robot's."""
     tf = scenario.transfer
-    x_dir = np.array([np.cos(np.radians(tf.yaw_deg)), np.sin(np.radians(tf.yaw_deg))])
-    spans = sorted((float(np.asarray(r.base_xyz[:2]) @ x_dir) - RAIL_HOME_M, r.name)
-                   for r in scenario.robots)
-    for (a, ra), (b, rb) in zip(spans, spans[1:]):
-        if b < a + tf.rail_length_m:
-            raise ScenarioError(f"{file}: transfer.rail_length_m: the rails of {ra} and {rb} "
-                                f"overlap along the line: expected at most {b - a:g} m, got "
-                                f"{tf.rail_length_m:g}")
+    T = world_T_transfer(scenario)
+    half_w = belt_half_width_m(float(scenario.part.size_m[1]))
+    placed = [(f"the belt of transfer {tf.name}",
+               _rectangle(-BELT_OVERRUN_M, tf.length_m + BELT_OVERRUN_M, half_w, T))]
+    inv = np.linalg.inv(T)
+    for k, rb in enumerate(scenario.robots):
+        base = np.asarray(rb.base_xyz[:2], dtype=float)
+        if tf.baseline == "moving":
+            local = inv[:2, :2] @ base + inv[:2, 3]
+            x0 = local[0] - RAIL_HOME_M
+            mine = _rectangle(x0 - BEAM_OVERRUN_M, x0 + tf.rail_length_m + BEAM_OVERRUN_M,
+                              BEAM_HALF_WIDTH_M, T, local[1])
+            what = f"robot {rb.name}'s rail"
+        else:
+            h = PEDESTAL_HALF_XY_M
+            mine = np.array([[-h, -h], [h, -h], [h, h], [-h, h]]) + base
+            what = f"robot {rb.name}'s pedestal"
+        for other, theirs in placed:
+            if polygons_overlap(mine, theirs):
+                raise ScenarioError(f"{file}: robots[{k}].base_xyz: {what} at {list(rb.base_xyz)} "
+                                    f"overlaps {other} on the floor; expected the footprints apart")
+        placed.append((what, mine))

@@ -22,7 +22,8 @@ NOT_IN_LINE = ("conveyor", "machine", "machines", "pallet", "pallets", "rail", "
                "faults", "events")
 # Tables a transfer kind does not use, by kind: the walking beam's loader fills the load nest at
 # every index, so it has no arrival schedule.
-NOT_WITH_KIND = {"intermittent": ("arrivals",)}
+NOT_WITH_KIND = {"intermittent": ("arrivals",),
+                 "continuous": ("arrivals",)}   # its loader is geared to the belt's travel
 # Keys of a [[robots]] table that belong to the machine-tending layouts.
 ROBOT_KEYS_NOT_IN_LINE = ("machines", "pallet", "rail", "approach_height_m", "motion")
 # The in-line cell's own tables.
