@@ -21,6 +21,7 @@ import math
 import pytest
 from cli_helpers import check_edited_scenario
 
+from cell.report import make_report
 from cell.runner import build_cell, run_cell
 from cell.scenario import load
 
@@ -142,3 +143,26 @@ MOVING_BAD = [
 @pytest.mark.parametrize("case, edits, words", MOVING_BAD, ids=[b[0] for b in MOVING_BAD])
 def test_bad_moving_baseline_keys_are_one_line_errors(case, edits, words, tmp_path, capsys):
     check_edited_scenario("in_line_continuous_moving", edits, words, tmp_path, capsys)
+
+
+def test_a_part_knocked_off_the_belt_is_scrapped_and_accounted_for():
+    """The first part lifted off the belt onto the floor beside it, before the sync sensor:
+    the plant scraps it as `fell_off_line` and takes it out; the sensor's first latch is the
+    next part's, which st1 works, and the ledger still accounts for every part."""
+    sc = load("in_line_continuous")
+    cell = build_cell(sc)
+    cell.sim.advance(1.0)
+    plant = cell.plant
+    first = plant.ledger.parts[0]
+    adr = int(cell.cmap.part_qpos[first.body])
+    plant.d.qpos[adr:adr + 3] = [plant.d.qpos[adr], -0.5, 0.05]
+    # the second part is loaded after 0.6 m of belt and reaches st1's window start 0.4 m later
+    cell.sim.advance((0.6 + ST1_START_M) / sc.transfer.speed_mps + 6.0)
+    assert first.state == "scrapped" and first.scrap_reason == "fell_off_line"
+    assert first.where == "out"
+    assert plant.part_by_latch(0) is plant.ledger.parts[1]
+    assert cell.stations[0].controller.outcomes[0] == "done"
+    assert [r.part for r in cell.stations[0].gauge.results] == [1]
+    report = make_report(cell, 1.0)
+    assert report["parts_scrapped"] == 1
+    _accounted(report)

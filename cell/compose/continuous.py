@@ -132,6 +132,14 @@ def tracked_part(plant: ContinuousPlant, servo: TrackingServo
     return locate
 
 
+def _body_on_line(plant: ContinuousPlant) -> Callable[[int], int]:
+    """The MuJoCo body of the part latched `i`-th while it is on the line, else -1."""
+    def body(i: int) -> int:
+        part = plant.part_by_latch(i)
+        return plant.body_of(part) if part is not None and part.where == "line" else -1
+    return body
+
+
 def belt_frame(scenario: Scenario) -> BeltFrame:
     """The nominal part frame along the belt: centre on the belt's centre line, x along it."""
     from cell.build.inline_model import world_T_transfer
@@ -227,8 +235,7 @@ def build_continuous_cell(scenario: Scenario, recorder: Any = None) -> Continuou
         gauge = SeamGaugeIO(st.name, m, plant.d, tcp_site=rm.tcp_site,
                             locate=tracked_part(plant, servo), seam=seam_path(seams[st.seam]),
                             tolerance_mm=st.tolerance_mm, parts=plant)
-        probe = TrackingProbe(m, plant.d, rm.tcp_site, servo,
-                              lambda i, p=plant: p.body_of(p.part_by_latch(i)),
+        probe = TrackingProbe(m, plant.d, rm.tcp_site, servo, _body_on_line(plant),
                               tf.sync_tolerance_mm / 1000.0)
         stations.append(TrackingStationParts(st, servo, ctrl, gauge, probe))
     plant.blocks = [belt, *rails, *(s.gauge for s in stations)]

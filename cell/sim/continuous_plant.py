@@ -8,8 +8,10 @@ each time the belt has travelled one pitch since the last load (its true travel:
 feeder geared to the belt); the unloader takes off every part whose centre has passed the unload
 end (`length_m`). A station's missed parts (`missed`, from the composition: latch index, station,
 cause) mark the part missed; it rides on unprocessed there. Every released part is on the line
-(in process), completed, scrapped with its reason (the seam gauge), or missed.
-The k-th part the sync sensor latched is the k-th part loaded: parts keep their order on a belt.
+(in process), completed, scrapped with its reason (`seam_deviation` by a station's seam gauge,
+`fell_off_line` for one found on the floor), or missed.
+Each latch of the sync sensor is given to the part that tripped it: the most downstream live part
+not latched yet (parts keep their order on a belt; one that left it before the sensor is skipped).
 """
 
 from __future__ import annotations
@@ -25,6 +27,7 @@ from cell.build.continuous_model import ContinuousMap
 from cell.scenario import Scenario
 from cell.sim.blocks.base import DeviceIO, SensorFrame
 from cell.sim.blocks.tracking_belt import TrackingBeltIO
+from cell.sim.inline_plant import FELL_OFF, FLOOR_Z_M
 from cell.sim.parts import FINISHED, IN_PROCESS, MISSED, SCRAPPED, Ledger, Part
 
 MISSED_RGBA = [0.95, 0.85, 0.20, 1.0]   # a missed part: yellow, unprocessed somewhere
@@ -55,6 +58,7 @@ class ContinuousPlant:
         self._quat = np.zeros(4)
         mujoco.mju_mat2Quat(self._quat, T[:3, :3].reshape(-1))
         self._loaded_at_m = -np.inf      # belt travel at the last load
+        self._by_latch: list[Part] = []  # the part each sync latch belongs to, in latch order
         self._qadr, self._act = cmap.robot_qpos, cmap.robot_act
         self.reset()
 
@@ -97,7 +101,14 @@ class ContinuousPlant:
             block.write(t, image, scan_s)
 
     def update_parts(self, t: float, image: Any, scan_s: float) -> None:
-        """Missed marks, the unloader, then the loader (module docstring)."""
+        """Latches, missed marks, the unloader, then the loader (module docstring)."""
+        if self.belt is not None:
+            while len(self._by_latch) < len(self.belt.latches):
+                latched = set(id(p) for p in self._by_latch)
+                waiting = [p for p in self.ledger.by_body.values() if id(p) not in latched]
+                if not waiting:
+                    break
+                self._by_latch.append(max(waiting, key=self.belt_position_m))
         for latch, station, cause in self.missed():
             part = self.part_by_latch(latch)
             if part is not None and part.state == IN_PROCESS:
@@ -105,7 +116,10 @@ class ContinuousPlant:
                 self.m.geom_rgba[self.cmap.part_geoms[part.body]] = MISSED_RGBA
                 self.log(t, "WARN", "part_missed", f"part {part.id} missed at {station} ({cause})")
         for part in list(self.ledger.by_body.values()):
-            if self.belt_position_m(part) >= self._tf.length_m:
+            if self.d.xpos[self.body_of(part)][2] < FLOOR_Z_M:   # off the belt, on the floor
+                self.reject(t, part, FELL_OFF, f"fell off the line at t = {t:.2f} s")
+                self._take_out(part)
+            elif self.belt_position_m(part) >= self._tf.length_m:
                 self._unload(t, part)
         travel = self.belt.travel_m if self.belt is not None else 0.0
         if travel - self._loaded_at_m >= self._tf.pitch_m - 1e-9:
@@ -118,9 +132,8 @@ class ContinuousPlant:
         return int(self.cmap.part_bodies[part.body])
 
     def part_by_latch(self, latch: int) -> Part | None:
-        """The part the sync sensor latched `latch`-th (the latch-th part loaded)."""
-        parts = self.ledger.parts
-        return parts[latch] if 0 <= latch < len(parts) else None
+        """The part the sync sensor latched `latch`-th."""
+        return self._by_latch[latch] if 0 <= latch < len(self._by_latch) else None
 
     def belt_position_m(self, part: Part) -> float:
         """A part's centre along the transfer (its true position, from MuJoCo), m."""
@@ -157,6 +170,9 @@ class ContinuousPlant:
             self.log(t, "INFO", "part_completed", f"part {part.id} off the line")
         else:
             self.log(t, "INFO", "part_unloaded", f"part {part.id} ({part.state}) off the line")
+        self._take_out(part)
+
+    def _take_out(self, part: Part) -> None:
         part.where = "out"
         self._park(part.body)
         self.ledger.retire(part)

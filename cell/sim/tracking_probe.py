@@ -8,7 +8,8 @@ point the station's plan holds for it (the approach point while syncing, the wor
   - tracking error while in sync: RMS and maximum of the error over the work (approach, seam,
     depart: the robot riding with the part) of a part that got in sync.
 The servo is read through its attributes only (`phase`, `part`, `t_engage_s`,
-`reference_point(t)`); the part body comes from the line's ledger (`part_body`).
+`reference_point(t)`); the part body comes from the line's ledger (`part_body`: -1 for a part
+no longer on the line, which is not measured).
 """
 
 from __future__ import annotations
@@ -64,6 +65,9 @@ class TrackingProbe:
         if not on_part or servo.part != self._part:
             self._close()
         if not on_part:
+            return
+        if self.part_body(servo.part) < 0:   # the part left the line (fell off)
+            self._close()
             return
         self._part = servo.part
         err = self.error_m(t)
