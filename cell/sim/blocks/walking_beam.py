@@ -17,7 +17,7 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from cell.build.inline_model import TransferMap
+from cell.build.inline_transfers import TransferMap
 from cell.devices.walking_beam import BEAM_DROP_M, IN_POSITION_MM
 from cell.io_decl import SignalDecl
 from cell.io_inline import walking_beam_signals
