@@ -4,7 +4,8 @@ Prints, for the composed cell of a scenario (nothing is simulated): the conveyor
 and the cell controllers' state tables (one per robot, with its pallet handling; the arbiter of a
 shared zone), each as the controller itself describes it; then each robot's jobs of one steady
 cycle in the order its cell controller starts them, every move with its motion type, target point
-and planned time, each job planned from where the previous one ends (the element times of the
+and planned time (and the inputs a move waits for before it starts: a robot on a floor track
+waits for the rail's in-position and station zone before its work at a station), each job planned from where the previous one ends (the element times of the
 analytic estimate); then the estimate.
 """
 
@@ -54,7 +55,11 @@ def robot_cycle_table(cell: Cell, rc: RobotController | None = None,
         job_s = sum(p.trajectory.duration for p in plans)
         total += job_s
         for i, p in enumerate(plans):
-            rows.append((name if i == 0 else "", job.tool if i == 0 else "",
+            if p.move.wait_for:   # the program's WAIT before the move (the rail's interlocks)
+                rows.append((name if i == 0 else "", job.tool if i == 0 else "", "   wait",
+                             " and ".join(p.move.wait_for), "-"))
+            first = i == 0 and not p.move.wait_for
+            rows.append((name if first else "", job.tool if first else "",
                          f"{i + 1}. {p.move.kind}", p.move.point, f"{p.trajectory.duration:.3f}"))
         rows.append(("", "", "", f"job {name}", f"{job_s:.3f}"))
         if plans:

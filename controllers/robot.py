@@ -2,7 +2,8 @@
 
 Interface to the cell (signals prefixed by the robot's name, here r1):
   reads  r1.job (str), r1.start (rising edge starts the selected job), r1.speed_override
-         (0..1), r1.reduced_speed (TCP speed <= 0.25 m/s, ISO 10218-1), r1.stop (controlled stop,
+         (0..1), r1.reduced_speed (TCP speed <= 0.25 m/s, ISO 10218-1, and the carriage's of a
+         robot on a floor track), r1.stop (controlled stop,
          IEC 60204-1 category 2: decelerate along the path and hold, power kept);
   writes r1.busy, r1.done (from job end until the next start), r1.fault, r1.fault_reason,
          r1.at_home, r1.in_zone.<zone> (flange or any TCP inside the zone's box, from FK of the
@@ -11,7 +12,9 @@ Interface to the cell (signals prefixed by the robot's name, here r1):
 period. A job is planned whole at its start from the current setpoint (IK failure or singularity:
 fault before any motion); during the job the path time advances at the override rate, slewed at
 a bounded ramp (cell.trajectory.timescale). A move not in position within `timeout_s` of moving
-time faults with "timeout". A start clears a fault. The controller never touches MuJoCo.
+time faults with "timeout". A move with interlocks (`Move.wait_for`, the rail's in a mobile cell)
+is held at its start until a scan after it was reached shows them all on (controllers.robot_waits);
+held longer than `timeout_s` it faults with "interlock". A start clears a fault. The controller never touches MuJoCo.
 Taught points are joint vectors (rad) or poses world_T_tcp of the job's tool; `tools` maps a tool
 name to flange_T_tcp (frame n of the DH table to the tool centre point). An injected
 `move_check` (the cell's payload check) may slow each planned move to keep its joint torques
@@ -30,6 +33,7 @@ from cell.kinematics.dh import DHRobot
 from cell.trajectory import DEFAULT_RAMP_PER_S, PathTimeScaler, validate_rate
 from controllers.robot_jobs import Job, check_point, check_program
 from controllers.robot_planner import LoadLog, MotionPlanner, MoveCheck, PlannedMove, PlanningError
+from controllers.robot_waits import MoveInterlocks
 
 # ISO 10218-1:2011, 5.6: reduced speed control, TCP speed at most 250 mm/s.
 REDUCED_SPEED_MPS = 0.25
@@ -65,6 +69,8 @@ class SignalAccess(Protocol):
 class RobotController:
     """Runs named jobs of one robot from the signal image; see the module docstring."""
 
+    waits_named_by_input = True   # its interlock waits are keyed by input name (controllers.scan)
+
     def __init__(self, name: str, robot: DHRobot, vmax: object, amax: object,
                  points: dict[str, object], jobs: dict[str, Job],
                  tools: dict[str, object] | None = None, tcp_speed_mps: float = 1.0,
@@ -82,6 +88,7 @@ class RobotController:
         self.tools = {k: np.asarray(v, dtype=float) for k, v in (tools or {"gA": robot.tool}).items()}
         check_program(self.points, self.jobs, self.tools, home)
         self.home = home
+        self.interlocks = MoveInterlocks(mv for job in self.jobs.values() for mv in job.moves)
         self.zones = {k: (np.asarray(lo, dtype=float), np.asarray(hi, dtype=float))
                       for k, (lo, hi) in (zones or {}).items()}
         for zone, (lo, hi) in self.zones.items():
@@ -148,8 +155,9 @@ class RobotController:
         return [tuple(sig) for sig in robot_signals(self.name, tuple(self.zones))]
 
     def signals(self) -> tuple[str, ...]:
-        """Names of every signal the controller reads or writes (checked against the image)."""
-        return tuple(name for name, *_ in self.signal_declarations())
+        """Names of every signal the controller reads or writes (checked against the image): its
+        own and the inputs its moves wait for (declared by their devices)."""
+        return tuple(name for name, *_ in self.signal_declarations()) + self.interlocks.signals
 
     def declare(self, image: object) -> None:
         """Declare the controller's signals in a SignalImage."""
@@ -163,6 +171,8 @@ class RobotController:
         self.speed_override = min(1.0, max(0.0, float(image[s_override])))
         self.reduced_speed = bool(image[s_reduced])
         self.stop = bool(image[s_stop])
+        if self.interlocks.signals:
+            self.interlocks.read(image)
         start = bool(image[s_start])
         if self._fell_since_last_scan(image):
             self.start_prev = False  # dropped and raised again between two scans: a new edge
@@ -225,8 +235,10 @@ class RobotController:
     def _begin_move(self) -> None:
         self.move_elapsed_s = 0.0
         if self.move_index >= len(self.plans):
+            self.interlocks.begin(None)
             self._finish_job()
             return
+        self.interlocks.begin(self.plans[self.move_index].move)
         # Every move starts at rest (q'(0) = 0), so the rate may start at its target at once.
         self.scaler.reset(0.0, self._target_rate())
 
@@ -250,9 +262,11 @@ class RobotController:
             return 0.0
         rate = self.speed_override
         if self.reduced_speed and self.move_index < len(self.plans):
-            peak = self.plans[self.move_index].peak_tcp_speed_mps
-            if peak > 0.0:
-                rate = min(rate, REDUCED_SPEED_MPS * REDUCED_SPEED_MARGIN / peak)
+            plan = self.plans[self.move_index]
+            # the TCP's speed and, on a floor track, the carriage's (the arm's base) capped
+            for peak in (plan.peak_tcp_speed_mps, plan.peak_track_speed_mps):
+                if peak > 0.0:
+                    rate = min(rate, REDUCED_SPEED_MPS * REDUCED_SPEED_MARGIN / peak)
         return rate
 
     # --------------------------------------------------------------------------- servo
@@ -261,6 +275,9 @@ class RobotController:
         self.q_measured = np.asarray(q_measured, dtype=float)
         dt = 0.0 if self.t_last is None else float(t) - self.t_last
         self.t_last = float(t)
+        if self.plans and self.move_index < len(self.plans) and not self.fault \
+                and self.interlocks.held(self.plans[self.move_index].move, dt):
+            return self._hold_at_interlock()
         if self.plans and self.move_index < len(self.plans):
             traj = self.plans[self.move_index].trajectory
             target = self._target_rate()
@@ -282,6 +299,23 @@ class RobotController:
                     f"timeout: job {job!r} move {self.move_index + 1} ({move}) not in "
                     f"position within {self.tol:g} rad after {self.timeout_s:g} s")
         return self.q_setpoint.copy()
+
+    def _hold_at_interlock(self) -> np.ndarray:
+        """The move waits at its start (at rest): the path rate starts from its target when it
+        goes; held too long, a fault (the arm has not moved, so nothing to brake)."""
+        self.scaler.reset(0.0, self._target_rate())
+        if self.interlocks.held_s > self.timeout_s:
+            move = self.plans[self.move_index].move
+            job = self.job.name if self.job is not None else "?"
+            self._set_fault(f"interlock: job {job!r} move {self.move_index + 1} ({move}) waited "
+                            f"for {self.interlocks.first_off(move)} longer than {self.timeout_s:g} s")
+            self.plans = []
+        return self.q_setpoint.copy()
+
+    def interlock_waits_s(self) -> dict[str, float]:
+        """Seconds the moves were held at each input they wait for (the report's interlock
+        waits, named by the input: `tr1.in_position`)."""
+        return dict(self.interlocks.waits_s)
 
     def _in_position(self, q_target: np.ndarray) -> bool:
         return bool(np.max(np.abs(self.q_measured - q_target)) <= self.tol)

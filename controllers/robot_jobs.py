@@ -3,8 +3,9 @@
 A taught point is a joint vector (rad, shape (n,)) or a pose world_T_tcp (4x4, m) of the job's
 tool; a `Move` goes to one point by one motion type ("slew" | "joint" | "linear", or "track":
 the first joint, a floor track, alone to the point's track position, the arm held) at a speed
-fraction; a `Job` is a named tuple of moves run with one tool frame (e.g. "gA" or "gB" of a
-double gripper). Obstacles are avoided by via points written in the job (approach and retract
+fraction, after its interlocks `wait_for` (input signals that must all be on before the move
+starts, as a robot program's WAIT on an input); a `Job` is a named tuple of moves run with one
+tool frame (e.g. "gA" or "gB" of a double gripper). Obstacles are avoided by via points written in the job (approach and retract
 points above a station), not by a hidden planner.
 """
 
@@ -26,6 +27,7 @@ class Move:
     kind: str
     point: str
     speed: float = 1.0
+    wait_for: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         if self.kind not in MOVE_KINDS:
@@ -35,7 +37,8 @@ class Move:
             raise ScenarioError(f"move to {self.point!r}: speed {self.speed!r} must be in (0, 1]")
 
     def __str__(self) -> str:
-        return f"{self.kind} {self.point}" + ("" if self.speed == 1.0 else f" @{self.speed:g}")
+        text = f"{self.kind} {self.point}" + ("" if self.speed == 1.0 else f" @{self.speed:g}")
+        return text + (f" after {' and '.join(self.wait_for)}" if self.wait_for else "")
 
 
 @dataclass(frozen=True)

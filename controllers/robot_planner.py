@@ -4,7 +4,8 @@ Each move starts where the previous one ends (the robot's setpoint), so a job is
 at its start and any IK failure or singularity is found before the robot moves. A pose point is
 solved by IK for the branch nearest the start of the move. Each planned move also carries the
 highest TCP speed it reaches at full rate (over every tool of the robot and the flange), which
-the controller uses to scale its path time for reduced speed. Plans are cached: a cycle repeats
+the controller uses to scale its path time for reduced speed (a robot on a floor track: and the
+carriage's highest speed). Plans are cached: a cycle repeats
 the same moves from the same setpoints. An optional `move_check` (the cell's payload check,
 cell.trajectory.payload_check.PayloadCheck.fit) may slow each planned trajectory and reports its
 torque load; `LoadLog` keeps the worst load per job and move of the jobs that ran.
@@ -19,6 +20,7 @@ import numpy as np
 
 from cell.errors import CellError, UnreachableError
 from cell.kinematics.dh import DHRobot
+from cell.kinematics.track import TrackRobot
 from cell.trajectory import JointTrajectory, joint_move, linear_move, slew
 from cell.trajectory.payload_check import MoveLoad
 from controllers.robot_jobs import Job, Move
@@ -38,12 +40,14 @@ MoveCheck = Callable[[JointTrajectory], tuple[JointTrajectory, MoveLoad]]
 @dataclass(frozen=True)
 class PlannedMove:
     """A move, its trajectory and the highest TCP speed (m/s) along it at full path rate;
-    `load` is the move check's result (None without a check)."""
+    `load` is the move check's result (None without a check); `peak_track_speed_mps` the
+    highest carriage speed of a robot on a floor track (its first joint), 0 for others."""
 
     move: Move
     trajectory: JointTrajectory
     peak_tcp_speed_mps: float
     load: MoveLoad | None = None
+    peak_track_speed_mps: float = 0.0
 
 
 @dataclass
@@ -100,6 +104,7 @@ class MotionPlanner:
         # The flange and every TCP, as offsets in the flange frame.
         self._tcp_offsets = np.vstack([np.zeros(3)] + [T[:3, 3] for T in self.tools.values()])
         self._cache: dict[tuple, PlannedMove] = {}
+        self.on_track = isinstance(robot, TrackRobot)   # the first joint carries the whole arm
 
     def joint_target(self, point: str, tool: str, q_near: np.ndarray) -> np.ndarray:
         """Joint vector of a taught point: itself, or the IK branch of a pose nearest q_near."""
@@ -141,7 +146,8 @@ class MotionPlanner:
         load = None
         if self.move_check is not None:
             traj, load = self.move_check(traj)
-        planned = PlannedMove(move, traj, self.peak_tcp_speed(traj), load)
+        planned = PlannedMove(move, traj, self.peak_tcp_speed(traj), load,
+                              self.peak_track_speed(traj))
         if len(self._cache) >= _CACHE_SIZE:
             self._cache.pop(next(iter(self._cache)))
         self._cache[key] = planned
@@ -172,6 +178,14 @@ class MotionPlanner:
         v, w = J[:3] @ qd, J[3:] @ qd
         r = self._tcp_offsets @ T[:3, :3].T  # offsets in the world frame
         return np.linalg.norm(v + np.cross(w, r), axis=1)
+
+    def peak_track_speed(self, traj: JointTrajectory) -> float:
+        """Highest carriage speed (m/s) along a trajectory at full rate of a robot on a floor
+        track (the track's joint rate, sampled at the path rate); 0 for a robot without one."""
+        if not self.on_track or traj.duration <= 0.0:
+            return 0.0
+        _, _, qd, _ = traj.sample(self.path_rate_hz)
+        return float(np.max(np.abs(qd[:, 0])))
 
     def peak_tcp_speed(self, traj: JointTrajectory) -> float:
         """Highest TCP speed (m/s) along a trajectory at full rate, sampled at the path rate."""

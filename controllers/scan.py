@@ -72,7 +72,8 @@ class Controllers:
         """Seconds waited at each named interlock: the cell's by name, others prefixed by device.
 
         E.g. `raw_part_present` (cell), `mc1.robot_clear` (the machine's own door interlock); in
-        a cell with several robots each robot's sequence by robot (`r2.zone_granted`).
+        a cell with several robots each robot's sequence by robot (`r2.zone_granted`); a robot
+        program's WAITs by their inputs (`tr1.in_position`, `tr1.zone.mc2` on a floor track).
         """
         out: dict[str, float] = {}
         several = len(self.of_type(CellController)) > 1
@@ -82,8 +83,8 @@ class Controllers:
                 continue
             if isinstance(item, CellController) and several:   # one sequence per robot
                 out.update({f"{item.config.robot}.{k}": v for k, v in waits().items()})
-            elif isinstance(item, CellController):
-                out.update(waits())
+            elif isinstance(item, CellController) or getattr(item, "waits_named_by_input", False):
+                out.update(waits())   # a robot's WAITs are named by their inputs (`tr1.in_position`)
             else:
                 prefix = getattr(getattr(item, "config", None), "name", type(item).__name__)
                 out.update({f"{prefix}.{k}": v for k, v in waits().items()})

@@ -20,6 +20,7 @@ import numpy as np
 from cell.build.dh_model import robot_spec
 from cell.build.frames import yaw_quat
 from cell.build.safety_layout import add_safety
+from cell.build.safety_track_layout import add_track_safety
 from cell.devices import attach_device
 from cell.devices.fence import POST_SIDE_M as FENCE_POST_M
 from cell.devices.rail import BEAM_OVERRUN_M, CARRIAGE_HALF_XY_M, build_rail
@@ -118,8 +119,9 @@ def build_spec(scenario: Scenario) -> mujoco.MjSpec:
         _add_pallet(spec, pallet, scenario)
     for mc in scenario.all_machines:
         _exclude_machine_internal(spec, mc.name)
-    if scenario.safety.enabled:
-        add_safety(spec, scenario, device_spec("operator"))
+    if scenario.safety.enabled:   # around the whole track in a mobile cell
+        (add_track_safety if scenario.mobile else add_safety)(spec, scenario,
+                                                              device_spec("operator"))
     _add_parts(spec, scenario)
     return spec
 
@@ -304,7 +306,8 @@ def check_footprints(scenario: Scenario) -> None:
         mine = footprint_corners("machining_centre", mc.xyz, mc.yaw_deg)
         _clear_on_the_floor(file, key, f"machine {mc.name}", mc.xyz, mc.yaw_deg, mine,
                             [*others, *pedestals])
-        if scenario.safety.enabled and _across_fence(scenario, mine):
+        # (a mobile cell's fence is laid out around its machines: cell.build.safety_track_layout)
+        if scenario.safety.enabled and not scenario.mobile and _across_fence(scenario, mine):
             raise ScenarioError(f"{file}: {key}: machine {mc.name} at {list(mc.xyz)} stands across "
                                 f"the safety fence (side {scenario.safety.fence_side_m:g} m around "
                                 f"{list(scenario.safety.fence_centre_xy)}); expected it clear of "

@@ -20,6 +20,7 @@ import numpy as np
 from cell.build.assemble import part_half_extents
 from cell.build.cellmap import CellMap, MachineMap, site_pose
 from cell.build.frames import pose, rot_x, rot_z
+from cell.build.track_interlocks import with_station_waits
 from cell.errors import ScenarioError, UnreachableError
 from cell.kinematics import DHRobot
 from cell.kinematics.robot_kinds import kind_robot, kind_spec
@@ -171,6 +172,10 @@ def build_program(scenario: Scenario, cmap: CellMap) -> Program:
     if scenario.mobile and not scenario.rail.coordinated:
         jobs = _track_first(jobs)
     jobs = _teach(jobs, robot, tools, points, keys, scenario, ref)
+    if scenario.mobile:   # the station work waits for the carriage (cell.build.track_interlocks)
+        jobs = with_station_waits(jobs, cmap.rails[0].name, scenario.rail.coordinated,
+                                  scenario.conveyor.name,
+                                  cmap.pallets[0].name if cmap.pallets else "")
     zones = {mmap.name: _machine_zone(cmap, data, mmap.name) for mmap in cmap.machines}
     if len(scenario.all_robots) > 1:   # robots share the conveyor's pick: a zone of its own
         zones[scenario.conveyor.name] = conveyor_zone(data, cmap)

@@ -13,6 +13,7 @@ The curtain's rangefinder sensors are replaced by the same rays cast once per sc
 from __future__ import annotations
 
 import math
+import re
 
 import mujoco
 import numpy as np
@@ -41,6 +42,7 @@ _GATE_YAW = {"-y": 0.0, "+x": 90.0, "+y": 180.0, "-x": -90.0}
 # Local fence sides by outward normal (cell.devices.fence names; -y is the gate side).
 _LOCAL_SIDE = {(1, 0): "right", (0, 1): "back", (-1, 0): "left"}
 MIN_PIECE_M = 0.005  # shorter panel remnants beside the opening are dropped, m
+_MAT_ROW = re.compile(r"mat\d+/")   # the mats of a row (cell.build.safety_track_layout)
 
 
 def _rot(yaw_deg: float) -> np.ndarray:
@@ -157,14 +159,25 @@ def add_safety(spec: mujoco.MjSpec, scenario: Scenario, operator: mujoco.MjSpec,
 
 
 def watch_groups(model: mujoco.MjModel) -> dict[int, int]:
-    """Geom id -> contact-watch group (WATCH_GROUPS) of every safety device geom."""
+    """Geom id -> contact-watch group (WATCH_GROUPS) of every safety device geom (the mats of
+    a mobile cell's rows, `mat2/` ..., with the first)."""
     out: dict[int, int] = {}
     for g in range(model.ngeom):
         body = model.body(int(model.geom_bodyid[g])).name
         for prefix, group in _PREFIX_GROUP.items():
             if body.startswith(prefix):
                 out[g] = group
+        if _MAT_ROW.match(body):
+            out[g] = _PREFIX_GROUP[MAT]
     return out
+
+
+def mat_prefixes(model: mujoco.MjModel) -> list[str]:
+    """The name prefixes of the cell's floor mats (`mat1/`, and `mat2/` ... of a mat row), in
+    their numbering, from their touch sensors."""
+    found = [model.sensor(k).name[:-len("mat")] for k in range(model.nsensor)
+             if _MAT_ROW.match(model.sensor(k).name) and model.sensor(k).name.endswith("/mat")]
+    return sorted(found, key=lambda p: int(p[len("mat"):-1]))
 
 
 def robot_reach_m(tool_offsets_m: list[float], part_half_diagonal_m: float) -> float:

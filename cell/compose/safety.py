@@ -5,6 +5,9 @@
 safety controller (to scan first), the safety devices' plant side (`SafetyIO`), the robot's servo
 through its drives, and the verdict of the load-time ISO 13855 check of the light curtain.
 
+A mobile cell's devices stand around its whole track (cell.build.safety_track_layout); its
+drives' power and stops act on the carriage too (the track is the robot's first joint).
+
 The safety devices are device blocks (cell.sim.blocks: light curtain, floor mat, fence gate,
 e-stop and reset buttons, the SSM scanner when `[safety.ssm]` is enabled, the drives' power);
 the operator's walk, the scenario's safety events and the safety log are not devices
@@ -22,8 +25,9 @@ import mujoco
 import numpy as np
 
 from cell.build.cellmap import CellMap
-from cell.build.safety_layout import (CURTAIN, FENCE, MAT, OPERATOR, check_curtain,
-                                      curtain_geometry, robot_reach_m)
+from cell.build.safety_layout import (CURTAIN, FENCE, OPERATOR, check_curtain,
+                                      curtain_geometry, mat_prefixes, robot_reach_m)
+from cell.build.safety_track_layout import check_track_curtain
 from cell.safety_distance import DistanceVerdict, SeparationParameters
 from cell.scenario import Scenario
 from cell.signals import SignalImage
@@ -128,7 +132,7 @@ def safety_io(scenario: Scenario, cmap: CellMap, plant: Plant, robot: Any,
     m, d, sf = cmap.model, plant.d, scenario.safety
     geometry = curtain_geometry(sf)
     curtain = LightCurtainIO(CURTAIN, m, d, geometry.n_beams, geometry.width_m)
-    mat = FloorMatIO(MAT, m, plant.frame)
+    mat = FloorMatIO(mat_prefixes(m), m, plant.frame)   # a mobile cell's rows: one mat system
     gate = GateIO(FENCE, m, d, plant.frame)
     estop, reset = EStopIO(), ResetButtonIO(sf.reset_pulse_s)
     scanner = (SafetyScannerIO(m, d, OPERATOR, cmap.robot_bodies, cmap.tcp_site)
@@ -152,7 +156,10 @@ def build_safety(scenario: Scenario, cmap: CellMap, tools: dict[str, np.ndarray]
     part_half_diag = 0.5 * math.sqrt(sum(float(v) ** 2 for v in half))
     reach = robot_reach_m([float(np.linalg.norm(np.asarray(T)[:3, 3])) for T in tools.values()],
                           part_half_diag)
-    verdict = check_curtain(scenario, robot.braking_time_s, reach, log)
+    if scenario.mobile:   # the curtain against the reach zone of the whole travel
+        verdict = check_track_curtain(scenario, cmap, robot.braking_time_s, log)
+    else:
+        verdict = check_curtain(scenario, robot.braking_time_s, reach, log)
     controller = SafetyController(safety_config(scenario))
     io = safety_io(scenario, cmap, plant, robot, log)
     mujoco.mj_forward(cmap.model, plant.d)

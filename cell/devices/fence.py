@@ -1,7 +1,8 @@
 """Perimeter fence with an interlocked operator gate (ISO 14120 guard, ISO 14119 gate switch).
 
-Built in code for a square cell of a given side: root body `fence`, origin on the floor at the
-cell centre, panels on the four sides x = +-side/2, y = +-side/2. The gate is on the -y side
+Built in code for a square cell of a given side, or a rectangle (`depth_m`, the mobile cell's
+fence around a floor track): root body `fence`, origin on the floor at the cell centre, panels on
+the four sides x = +-side/2, y = +-depth/2 (depth = side for a square). The gate is on the -y side
 (the layout turns the fence to put it where it wants), centred at x = `gate_offset_m`; it is a
 child body `gate` hinged on its left post (hinge joint `gate`, positive angle = opening outward,
 position actuator `gate`, jointpos sensor `gate_pos`). The plant derives `safety.gate_closed`
@@ -46,13 +47,20 @@ POST_RGBA = (0.95, 0.8, 0.1, 1.0)
 
 @dataclass(frozen=True)
 class FenceGeometry:
-    """Square fence, post centre lines `side_m` apart, with a gate of `gate_width_m` on -y."""
+    """Square fence, post centre lines `side_m` apart, with a gate of `gate_width_m` on -y; a
+    rectangle `side_m` along x (the gate's side) and `depth_m` along y when `depth_m` > 0."""
 
     side_m: float = 4.0
     height_m: float = HEIGHT_M
     floor_gap_m: float = FLOOR_GAP_M
     gate_width_m: float = GATE_WIDTH_M
     gate_offset_m: float = 0.0
+    depth_m: float = 0.0
+
+    @property
+    def half_xy_m(self) -> tuple[float, float]:
+        """Half the post centre lines' extents along local x and y, m."""
+        return self.side_m / 2.0, (self.depth_m or self.side_m) / 2.0
 
     def __post_init__(self) -> None:
         if self.side_m < 2.0 * self.gate_width_m:
@@ -70,6 +78,9 @@ class FenceGeometry:
                 f"fence floor_gap_m = {self.floor_gap_m}, height_m = {self.height_m}: "
                 "expected 0 <= floor gap < height"
             )
+        if self.depth_m and self.depth_m < 2.0 * POST_SIDE_M:
+            raise ScenarioError(f"fence depth_m = {self.depth_m}: expected 0 (a square) or "
+                                f">= {2.0 * POST_SIDE_M} m")
 
 
 def _posts_along(a: float, b: float) -> list[float]:
@@ -80,15 +91,15 @@ def _posts_along(a: float, b: float) -> list[float]:
 
 def _side_posts(g: FenceGeometry) -> dict[str, list[float]]:
     """Post coordinates along each side (the gate side is split by the gate posts)."""
-    h = g.side_m / 2.0
+    h, hy = g.half_xy_m
     g0 = g.gate_offset_m - g.gate_width_m / 2.0 - POST_SIDE_M / 2.0
     g1 = g.gate_offset_m + g.gate_width_m / 2.0 + POST_SIDE_M / 2.0
     return {
         "front_left": _posts_along(-h, g0),
         "front_right": _posts_along(g1, h),
-        "right": _posts_along(-h, h),
+        "right": _posts_along(-hy, hy),
         "back": _posts_along(-h, h),
-        "left": _posts_along(-h, h),
+        "left": _posts_along(-hy, hy),
     }
 
 
@@ -98,7 +109,7 @@ def build_fence(geometry: FenceGeometry = FenceGeometry()) -> mujoco.MjSpec:
     root = spec.worldbody.add_body(name="fence")
     collision = spec.find_default("collision")
     visual = spec.find_default("visual")
-    h = geometry.side_m / 2.0
+    h, hy = geometry.half_xy_m
     zc = (geometry.floor_gap_m + geometry.height_m) / 2.0
     hz = (geometry.height_m - geometry.floor_gap_m) / 2.0
     box = mujoco.mjtGeom.mjGEOM_BOX
@@ -110,10 +121,10 @@ def build_fence(geometry: FenceGeometry = FenceGeometry()) -> mujoco.MjSpec:
 
     # (side name, point on the side from coordinate s, True if the side runs along x)
     sides = {
-        "front_left": (lambda s: [s, -h], True),
-        "front_right": (lambda s: [s, -h], True),
+        "front_left": (lambda s: [s, -hy], True),
+        "front_right": (lambda s: [s, -hy], True),
         "right": (lambda s: [h, s], False),
-        "back": (lambda s: [s, h], True),
+        "back": (lambda s: [s, hy], True),
         "left": (lambda s: [-h, s], False),
     }
     post_half = [POST_SIDE_M / 2.0, POST_SIDE_M / 2.0, geometry.height_m / 2.0]
@@ -135,7 +146,7 @@ def build_fence(geometry: FenceGeometry = FenceGeometry()) -> mujoco.MjSpec:
 
     # Gate leaf hinged at the inner face of the left gate post; axis -z opens it outward (-y).
     hinge_x = geometry.gate_offset_m - geometry.gate_width_m / 2.0
-    gate = root.add_body(name="gate", pos=[hinge_x, -h, 0.0])
+    gate = root.add_body(name="gate", pos=[hinge_x, -hy, 0.0])
     joint = gate.add_joint(name="gate", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0.0, 0.0, -1.0])
     joint.range = [0.0, GATE_OPEN_RAD]
     joint.limited = mujoco.mjtLimited.mjLIMITED_TRUE
@@ -152,10 +163,11 @@ def build_fence(geometry: FenceGeometry = FenceGeometry()) -> mujoco.MjSpec:
     latch_x = geometry.gate_offset_m + geometry.gate_width_m / 2.0 + POST_SIDE_M / 2.0
     root.add_geom(
         default=visual, name="estop", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
-        pos=[latch_x, -h - POST_SIDE_M / 2.0 - 0.01, 1.1], size=[0.02, 0.01, 0.0],
+        pos=[latch_x, -hy - POST_SIDE_M / 2.0 - 0.01, 1.1], size=[0.02, 0.01, 0.0],
         zaxis=[0.0, 1.0, 0.0], rgba=[0.9, 0.05, 0.05, 1.0],
     )
-    root.add_site(name="estop", pos=[latch_x, -h - POST_SIDE_M / 2.0 - 0.02, 1.1], size=[0.01, 0.01, 0.01])
+    root.add_site(name="estop", pos=[latch_x, -hy - POST_SIDE_M / 2.0 - 0.02, 1.1],
+                  size=[0.01, 0.01, 0.01])
     actuator = spec.add_actuator(name="gate", target="gate", trntype=mujoco.mjtTrn.mjTRN_JOINT)
     actuator.set_to_position(kp=GATE_KP_NM_RAD)
     actuator.ctrlrange = [0.0, GATE_OPEN_RAD]

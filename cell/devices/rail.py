@@ -13,7 +13,8 @@ import mujoco
 
 from cell.devices import new_device_spec
 
-__all__ = ["build_rail", "RAIL_FORCE_N", "RAIL_KP_N_M", "RAIL_KV_NS_M", "RAIL_RATED_FORCE_N"]
+__all__ = ["build_rail", "RAIL_BRAKE_N", "RAIL_FORCE_N", "RAIL_KP_N_M", "RAIL_KV_NS_M",
+           "RAIL_RATED_FORCE_N"]
 
 # Track beam: a floor-mounted steel beam 0.30 m wide, 0.08 m high, running 0.30 m past each end
 # of the travel (end stops and cable chain), chosen after the floor tracks sold for 6-10 kg arms.
@@ -33,6 +34,10 @@ RAIL_FORCE_N = 25_000.0
 # chosen: 95 kg at 10 m/s^2 is 950 N).
 RAIL_RATED_FORCE_N = 2_000.0
 RAIL_DAMPING_NS_M = 50.0      # guide friction as viscous damping, chosen
+# Holding brake of the track axis, applied with the drives' safe torque off (cell.sim.safety_power):
+# rated at the drive's continuous thrust, as the arm's brakes are at its joints' torque ratings;
+# it stops 95 kg from the 1 m/s of mobile_rail in 1 / (2000 / 95) = 0.05 s, N (chosen).
+RAIL_BRAKE_N = RAIL_RATED_FORCE_N
 BEAM_RGBA = (0.35, 0.36, 0.38, 1.0)
 CARRIAGE_RGBA = (0.20, 0.35, 0.60, 1.0)
 

@@ -188,8 +188,8 @@ def _with_robots(scenario: Scenario, data: dict[str, Any], file: str) -> Scenari
 
 def _with_rail(scenario: Scenario, data: dict[str, Any], file: str) -> Scenario:
     """layout = mobile: one arm6 on the carriage of `[rail]` (its base above the track start at
-    the carriage height, no pedestal), no safety devices (they are laid out around a fixed base:
-    refused rather than left with a gap along the track); `[rail]` only with that layout."""
+    the carriage height, no pedestal); its safety devices are laid out around the whole track
+    (`_track_safety_keys`); `[rail]` only with that layout."""
     if not scenario.mobile:
         if "rail" in data:
             raise ScenarioError(f"{file}: rail: a floor track belongs to layout = \"mobile\"; "
@@ -209,10 +209,7 @@ def _with_rail(scenario: Scenario, data: dict[str, Any], file: str) -> Scenario:
     if len(scenario.all_robots) > 1:
         raise ScenarioError(f"{file}: robots: the mobile layout has one robot on the track; "
                             f"expected one [[robots]] table, got {len(scenario.all_robots)}")
-    if scenario.safety.enabled:
-        raise ScenarioError(f"{file}: safety.enabled: the safety devices are laid out around a "
-                            "robot on a fixed base, not along a floor track; expected false with "
-                            "layout = \"mobile\"")
+    _track_safety_keys(data, file)
     if robot.kind != "arm6":
         raise ScenarioError(f"{file}: {key}.kind: expected arm6 on the floor track (its IK is "
                             f"solved at each track position), got '{robot.kind}'")
@@ -231,6 +228,22 @@ def _with_rail(scenario: Scenario, data: dict[str, Any], file: str) -> Scenario:
                                   base_xyz=(*rail.start_xy, rail.carriage_height_m))
     return dataclasses.replace(scenario, robot=on_rail,
                                robots=(on_rail,) if scenario.robots else ())
+
+
+# `[safety]` keys of the fixed cell's square guard that a mobile cell sizes from its track's
+# travel and the arm's reach instead (cell.build.safety_track_layout).
+TRACK_SIZED_SAFETY_KEYS: tuple[str, ...] = ("fence_side_m", "fence_centre_xy", "mat_xy",
+                                            "mat_yaw_deg", "mat_size_m")
+
+
+def _track_safety_keys(data: dict[str, Any], file: str) -> None:
+    """A mobile cell's `[safety]` leaves the fence's size and place and the mats to the track."""
+    given = [k for k in TRACK_SIZED_SAFETY_KEYS if k in data.get("safety", {})]
+    if given:
+        raise ScenarioError(f"{file}: safety.{given[0]}: the fence and the floor mats of a mobile "
+                            "cell are sized from the track's travel and the arm's reach "
+                            "(rail.length_m); expected no safety."
+                            f"{given[0]} with layout = \"mobile\"")
 
 
 def _robot_stations(scenario: Scenario, robot: Any, key: str, file: str) -> None:

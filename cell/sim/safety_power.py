@@ -3,8 +3,9 @@
 `DrivePower.set(False)` is what a category 0 stop (or the end of a category 1 stop) does to the
 motors: the drives' torque is removed (IEC 61800-5-2 safe torque off: the position servos' gain and
 damping set to zero, their gravity feed-forward removed) and the spring-applied holding brakes
-close (a Coulomb friction torque on every joint, `dof_frictionloss`, with a stiff constraint). `set(True)` releases the
-brakes and gives the drives their gains back.
+close (a Coulomb friction torque on every joint, `dof_frictionloss`, with a stiff constraint;
+on a floor track the carriage's servo and brake too: its axis is the robot's first joint).
+`set(True)` releases the brakes and gives the drives their gains back.
 
 `PoweredServo` stands between the robot controller and the motors (what the servo amplifier sees):
 while the power is off the controller's setpoints are not followed; when it returns, the drive
@@ -21,6 +22,7 @@ import mujoco
 import numpy as np
 
 from cell.build.cellmap import CellMap
+from cell.devices.rail import RAIL_BRAKE_N
 from cell.kinematics.arm6 import load_arm6
 
 # Brake friction constraint: the stiffest MuJoCo allows (time constant clamped to 2 timesteps) and
@@ -50,6 +52,8 @@ class DrivePower:
         # motor's peak torque at the joint); they hold the arm against gravity (at most 165 N m
         # on J2 with a 6 kg payload, models/arm6/README.md), N m.
         self.brake_nm = np.asarray(load_arm6().torque, dtype=float)
+        if cmap.rails:   # the floor track's axis first (its joint is the robot's first): N
+            self.brake_nm = np.concatenate([[RAIL_BRAKE_N], self.brake_nm])
         m.dof_solref[self.dof] = BRAKE_SOLREF   # used by friction loss only: zero while powered
         m.dof_solimp[self.dof] = BRAKE_SOLIMP
         self.on = True

@@ -2,12 +2,14 @@
 
 Input: `safety.mat_pressed`, True from the first scan the mat's touch force is above its threshold
 (cell.devices.floor_mat.mat_pressed) until `MAT_RELEASE_DELAY_S` after the last such scan. No
-outputs.
+outputs. Several mats on one control unit (a mat system, EN ISO 13856-1: the mobile cell's rows
+along its track) give one output: pressed when any of them is.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import mujoco
 
@@ -23,12 +25,15 @@ MAT_RELEASE_DELAY_S = 0.1
 
 
 class FloorMatIO(DeviceIO):
-    """The mat attached under `prefix` (`mat1/`), read from its touch sensor `<prefix>mat`."""
+    """The mat attached under `prefix` (`mat1/`), read from its touch sensor `<prefix>mat`, or
+    the mats under each of several prefixes (a mat system, named by the first)."""
 
-    def __init__(self, prefix: str, m: mujoco.MjModel, frame: SensorFrame) -> None:
-        self.name = prefix.rstrip("/")
+    def __init__(self, prefix: str | Sequence[str], m: mujoco.MjModel, frame: SensorFrame) -> None:
+        prefixes = [prefix] if isinstance(prefix, str) else list(prefix)
+        self.name = prefixes[0].rstrip("/")
         self.frame = frame
-        self.adr = int(m.sensor_adr[m.sensor(f"{prefix}mat").id])
+        self.adrs = [int(m.sensor_adr[m.sensor(f"{p}mat").id]) for p in prefixes]
+        self.adr = self.adrs[0]
         (self._sig_pressed,) = (s.name for s in floor_mat_signals())
         self._pressed_until = -math.inf
 
@@ -36,6 +41,7 @@ class FloorMatIO(DeviceIO):
         return floor_mat_signals()
 
     def read(self, t: float, image: SignalImage) -> None:
-        if mat_pressed(self.frame.values[self.adr]):
+        values = self.frame.values
+        if any(mat_pressed(values[a]) for a in self.adrs):
             self._pressed_until = t + MAT_RELEASE_DELAY_S
         image[self._sig_pressed] = t < self._pressed_until
