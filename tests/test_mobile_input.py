@@ -29,8 +29,9 @@ BAD_RAILS = [
      ("robot.base_xyz", "stands on the carriage of rail 'tr1'")),
     ("another rail named", (('kind = "arm6"', 'kind = "arm6"\nrail = "tr9"'),),
      ("robot.rail", "expected 'tr1'")),
-    ("safety along the track", (("[gripper]", "[safety]\nenabled = true\n\n[gripper]"),),
-     ("safety.enabled", "not along a floor track")),
+    ("a fixed fence size on the track", (("[gripper]", "[safety]\nenabled = true\n"
+                                                       "fence_side_m = 4.0\n\n[gripper]"),),
+     ("safety.fence_side_m", "sized from the track's travel and the arm's reach")),
     ("a machine on the track", (("xyz = [0.6, -0.80, 0.0]", "xyz = [0.6, -0.40, 0.0]"),),
      ("machines[0].xyz", "overlaps rail tr1")),
 ]

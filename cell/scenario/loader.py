@@ -210,6 +210,10 @@ def _with_rail(scenario: Scenario, data: dict[str, Any], file: str) -> Scenario:
         raise ScenarioError(f"{file}: robots: the mobile layout has one robot on the track; "
                             f"expected one [[robots]] table, got {len(scenario.all_robots)}")
     _track_safety_keys(data, file)
+    if scenario.safety.enabled and abs(rail.yaw_deg / 90.0 - round(rail.yaw_deg / 90.0)) > 1e-9:
+        raise ScenarioError(f"{file}: rail.yaw_deg: the fence of a mobile cell runs along the "
+                            "world axes with its track; expected a multiple of 90 with [safety] "
+                            f"enabled, got {rail.yaw_deg:g}")
     if robot.kind != "arm6":
         raise ScenarioError(f"{file}: {key}.kind: expected arm6 on the floor track (its IK is "
                             f"solved at each track position), got '{robot.kind}'")
