@@ -9,6 +9,7 @@ ledger's accounting.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import mujoco
@@ -18,6 +19,7 @@ import pytest
 from cli_helpers import check_edited_scenario
 from cell.runner import build_cell, run_cell
 from cell.scenario import load
+from cell.scenario.events import EventSpec
 
 NAME = "mobile_rail_safety"
 RUN_S = 34.0             # the walk, the stop, the reset and the carriage's travel after it
@@ -28,9 +30,8 @@ RAMP_S = 0.3             # the path rate's ramp to the reduced rate (at most 0.2
 ARM_REACH_M = 0.05 + 0.45 + math.hypot(0.04, 0.42) + 0.08
 
 
-@pytest.fixture(scope="module")
-def run() -> dict:
-    scenario = load(NAME)
+def _record(scenario, run_s: float) -> dict:
+    """Run `scenario` for `run_s`, recording MuJoCo's carriage, TCP and operator every step."""
     cell = build_cell(scenario)
     m, d = cell.plant.m, cell.plant.d
     track = cell.cmap.rails[0]
@@ -50,9 +51,20 @@ def run() -> dict:
             states.append(str(cell.image["safety.state"]))
 
     cell.sim.step_fn = step
-    report = run_cell(cell, 0, RUN_S)
+    report = run_cell(cell, 0, run_s)
     return {"cell": cell, "scenario": scenario, "report": report,
             "rows": np.array(rows), "states": np.array(states)}
+
+
+@pytest.fixture(scope="module")
+def run() -> dict:
+    return _record(load(NAME), RUN_S)
+
+
+def _still_after(rows: np.ndarray, k: int, until: int) -> int:
+    """The first step after `k` from which carriage and TCP stay below 1 mm/s up to `until`."""
+    moving = (np.abs(rows[k:until, 2]) >= STANDSTILL_MPS) | (rows[k:until, 3] >= STANDSTILL_MPS)
+    return k + int(np.nonzero(moving)[0].max()) + 1
 
 
 def _trip(run) -> int:
@@ -76,8 +88,7 @@ def test_robot_and_carriage_stop_within_the_stopping_time(run):
     assert abs(rows[k, 2]) > 0.05          # the carriage was travelling when the curtain broke
     t_trip = rows[k, 0]
     reset = k + int(np.argmax(states[k:] == "normal"))
-    moving = (np.abs(rows[k:reset, 2]) >= STANDSTILL_MPS) | (rows[k:reset, 3] >= STANDSTILL_MPS)
-    last = k + int(np.nonzero(moving)[0].max())
+    last = _still_after(rows, k, reset) - 1
     stop_s = rows[last + 1, 0] - t_trip
     t_iso = run["report"]["safety"]["iso13855"]["stopping_time_s"]
     # The stop measured in MuJoCo is within the stopping time the ISO 13855 check counts on, and
@@ -184,3 +195,37 @@ BAD_SAFETY = [
 @pytest.mark.parametrize("case,edits,words", BAD_SAFETY, ids=[c[0] for c in BAD_SAFETY])
 def test_bad_safety_input_on_a_track_is_one_line_and_exit_2(case, edits, words, tmp_path, capsys):
     check_edited_scenario(NAME, edits, words, tmp_path, capsys)
+
+
+# Stops from full speed, the carriage at 1 m/s on its way to mc3 (about t = 22-24 s): the gate at
+# the entry opened (protective stop, category 2: along the path, power kept), and the emergency
+# stop in category 0 (drive power off at once: the track's servo off and its brake on).
+FULL_SPEED_STOPS = [
+    ("gate", 1, (EventSpec(t_s=22.5, kind="gate_open", duration_s=3.0),
+                 EventSpec(t_s=27.0, kind="reset")), 0),
+    ("estop category 0", 0, (EventSpec(t_s=22.5, kind="estop_press"),
+                             EventSpec(t_s=25.0, kind="estop_release"),
+                             EventSpec(t_s=26.0, kind="reset")), 1),
+]
+
+
+@pytest.mark.parametrize("case,category,events,cuts", FULL_SPEED_STOPS,
+                         ids=[c[0] for c in FULL_SPEED_STOPS])
+def test_a_stop_at_full_speed_takes_the_carriage_within_the_stopping_time(case, category, events,
+                                                                          cuts):
+    base = load(NAME)
+    scenario = dataclasses.replace(base, events=events, safety=dataclasses.replace(
+        base.safety, estop_category=category))
+    got = _record(scenario, 28.0)
+    rows, states = got["rows"], got["states"]
+    k = int(np.argmax(np.isin(states, ("protective_stop", "emergency_stop"))))
+    assert abs(rows[k, 2]) > 0.9                      # the carriage near its 1 m/s
+    back = k + int(np.argmax(states[k:] == "normal"))
+    still = _still_after(rows, k, back)
+    t_iso = got["report"]["safety"]["iso13855"]["stopping_time_s"]
+    assert rows[still, 0] - rows[k, 0] <= t_iso        # measured in MuJoCo, within ISO's T
+    assert got["report"]["safety"]["power_cuts"] == cuts
+    r = got["report"]
+    assert r["parts_released"] == (r["parts_completed"] + r["parts_in_process"]
+                                   + r["parts_waiting"] + r["parts_scrapped"])
+    assert not [e for e in r["events"] if e["kind"] == "collision"]

@@ -37,4 +37,4 @@ def test_robot_controller_imports_no_mujoco_or_simulation(path: Path) -> None:
 
 
 def test_the_files_exist() -> None:
-    assert len(TRAJECTORY) >= 10 and len(ROBOT_CONTROLLER) == 3
+    assert len(TRAJECTORY) >= 10 and len(ROBOT_CONTROLLER) >= 4   # robot, jobs, planner, waits
