@@ -14,7 +14,8 @@ fault before any motion); during the job the path time advances at the override 
 a bounded ramp (cell.trajectory.timescale). A move not in position within `timeout_s` of moving
 time faults with "timeout". A move with interlocks (`Move.wait_for`, the rail's in a mobile cell)
 is held at its start until a scan after it was reached shows them all on (controllers.robot_waits);
-held longer than `timeout_s` it faults with "interlock". A start clears a fault. The controller never touches MuJoCo.
+held longer than `timeout_s` it faults with "interlock". A start clears a fault. The controller
+never touches MuJoCo.
 Taught points are joint vectors (rad) or poses world_T_tcp of the job's tool; `tools` maps a tool
 name to flange_T_tcp (frame n of the DH table to the tool centre point). An injected
 `move_check` (the cell's payload check) may slow each planned move to keep its joint torques
@@ -308,7 +309,8 @@ class RobotController:
             move = self.plans[self.move_index].move
             job = self.job.name if self.job is not None else "?"
             self._set_fault(f"interlock: job {job!r} move {self.move_index + 1} ({move}) waited "
-                            f"for {self.interlocks.first_off(move)} longer than {self.timeout_s:g} s")
+                            f"for {self.interlocks.first_off(move)} longer than "
+                            f"{self.timeout_s:g} s")
             self.plans = []
         return self.q_setpoint.copy()
 

@@ -2,9 +2,9 @@
 
 References: MuJoCo's own state at every physics step (the carriage's slide joint qvel, the TCP
 site's velocity from mj_objectVelocity, the operator's pelvis site), the compiled model's geoms
-(fence posts, mats, the curtain's beam sites) against the track's end sites and arm6's reach added up by hand from
-models/arm6/dh.toml, ISO 13855's S = K T + C worked by hand, ISO 10218-1's 250 mm/s, and the part
-ledger's accounting.
+(fence posts, mats, the curtain's beam sites) against the track's end sites and arm6's reach
+added up by hand from models/arm6/dh.toml, ISO 13855's S = K T + C worked by hand, ISO 10218-1's
+250 mm/s, and the part ledger's accounting.
 """
 
 from __future__ import annotations

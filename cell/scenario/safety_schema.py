@@ -7,7 +7,9 @@ curtain in the fence plane, a pressure-sensitive floor mat (the warning zone in 
 opening, or wherever `mat_xy` puts it) and an operator standing at `operator_xy`. Sides are named
 by the world direction of their outward normal from the fence centre: "-x", "+x", "-y", "+y".
 Offsets along a side are measured from the fence centre along world +x (sides -y and +y) or world
-+y (sides -x and +x).
++y (sides -x and +x). With layout = "mobile" the fence is a rectangle around the whole track and
+the mats are rows along its sides, sized from the track (cell.build.safety_track_layout): the
+keys `fence_side_m`, `fence_centre_xy` and `mat_*` are errors there.
 
 Sources of the defaults: ISO 13855:2010 (approach speeds, curtain resolution), IEC 61496-2 (type 4
 curtain response times of 5-20 ms), EN ISO 13856-1 (mat size), IEC 60204-1 (stop categories),
