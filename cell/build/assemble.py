@@ -33,6 +33,7 @@ from cell.scenario import PalletSpec, RailSpec, RobotSpec, Scenario
 PEDESTAL_HALF_XY_M = 0.16        # robot pedestal footprint, chosen: wider than the arm6 base
 PARK_ORIGIN_XY_M = (-2.5, 2.5)   # the parts store, outside every layout's reach
 PARK_PITCH_M = 0.12
+FLOOR_MARGIN_M = 1.0   # the drawn floor reaches this far past a mobile cell's guard and mats, m
 SLOT_SENSOR_THICKNESS_M = 0.002  # slot marker: a thin box on the pallet board
 WELD_SOLREF = (0.006, 1.0)       # MUJOCO-NOTES: 0.004-0.01 holds a part to < 0.6 mm at 3 m/s
 
@@ -103,8 +104,8 @@ def build_spec(scenario: Scenario) -> mujoco.MjSpec:
     spec.visual.global_.offwidth = 640
     spec.visual.global_.offheight = 480
     world = spec.worldbody
-    world.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[4, 4, 0.05],
-                   rgba=[0.55, 0.57, 0.6, 1])
+    floor = world.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[4, 4, 0.05],
+                           rgba=[0.55, 0.57, 0.6, 1])
     world.add_light(name="sun", pos=[0, 0, 4], dir=[0, 0, -1], type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL)
 
     carriage = _add_rail(spec, scenario.rail) if scenario.mobile else None
@@ -119,9 +120,12 @@ def build_spec(scenario: Scenario) -> mujoco.MjSpec:
         _add_pallet(spec, pallet, scenario)
     for mc in scenario.all_machines:
         _exclude_machine_internal(spec, mc.name)
-    if scenario.safety.enabled:   # around the whole track in a mobile cell
-        (add_track_safety if scenario.mobile else add_safety)(spec, scenario,
-                                                              device_spec("operator"))
+    if scenario.safety.enabled and scenario.mobile:   # around the whole track
+        guard = add_track_safety(spec, scenario, device_spec("operator"))
+        half = max(4.0, guard.outer_half_m + FLOOR_MARGIN_M)   # the floor drawn under it all
+        floor.size = [half, half, 0.05]
+    elif scenario.safety.enabled:
+        add_safety(spec, scenario, device_spec("operator"))
     _add_parts(spec, scenario)
     return spec
 
