@@ -20,6 +20,7 @@ import numpy as np
 from cell.build.dh_model import robot_spec
 from cell.build.frames import yaw_quat
 from cell.build.safety_layout import add_safety
+from cell.build.safety_track_layout import add_track_safety
 from cell.devices import attach_device
 from cell.devices.fence import POST_SIDE_M as FENCE_POST_M
 from cell.devices.rail import BEAM_OVERRUN_M, CARRIAGE_HALF_XY_M, build_rail
@@ -32,6 +33,7 @@ from cell.scenario import PalletSpec, RailSpec, RobotSpec, Scenario
 PEDESTAL_HALF_XY_M = 0.16        # robot pedestal footprint, chosen: wider than the arm6 base
 PARK_ORIGIN_XY_M = (-2.5, 2.5)   # the parts store, outside every layout's reach
 PARK_PITCH_M = 0.12
+FLOOR_MARGIN_M = 1.0   # the drawn floor reaches this far past a mobile cell's guard and mats, m
 SLOT_SENSOR_THICKNESS_M = 0.002  # slot marker: a thin box on the pallet board
 WELD_SOLREF = (0.006, 1.0)       # MUJOCO-NOTES: 0.004-0.01 holds a part to < 0.6 mm at 3 m/s
 
@@ -102,8 +104,8 @@ def build_spec(scenario: Scenario) -> mujoco.MjSpec:
     spec.visual.global_.offwidth = 640
     spec.visual.global_.offheight = 480
     world = spec.worldbody
-    world.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[4, 4, 0.05],
-                   rgba=[0.55, 0.57, 0.6, 1])
+    floor = world.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[4, 4, 0.05],
+                           rgba=[0.55, 0.57, 0.6, 1])
     world.add_light(name="sun", pos=[0, 0, 4], dir=[0, 0, -1], type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL)
 
     carriage = _add_rail(spec, scenario.rail) if scenario.mobile else None
@@ -118,7 +120,11 @@ def build_spec(scenario: Scenario) -> mujoco.MjSpec:
         _add_pallet(spec, pallet, scenario)
     for mc in scenario.all_machines:
         _exclude_machine_internal(spec, mc.name)
-    if scenario.safety.enabled:
+    if scenario.safety.enabled and scenario.mobile:   # around the whole track
+        guard = add_track_safety(spec, scenario, device_spec("operator"))
+        half = max(4.0, guard.outer_half_m + FLOOR_MARGIN_M)   # the floor drawn under it all
+        floor.size = [half, half, 0.05]
+    elif scenario.safety.enabled:
         add_safety(spec, scenario, device_spec("operator"))
     _add_parts(spec, scenario)
     return spec
@@ -304,7 +310,8 @@ def check_footprints(scenario: Scenario) -> None:
         mine = footprint_corners("machining_centre", mc.xyz, mc.yaw_deg)
         _clear_on_the_floor(file, key, f"machine {mc.name}", mc.xyz, mc.yaw_deg, mine,
                             [*others, *pedestals])
-        if scenario.safety.enabled and _across_fence(scenario, mine):
+        # (a mobile cell's fence is laid out around its machines: cell.build.safety_track_layout)
+        if scenario.safety.enabled and not scenario.mobile and _across_fence(scenario, mine):
             raise ScenarioError(f"{file}: {key}: machine {mc.name} at {list(mc.xyz)} stands across "
                                 f"the safety fence (side {scenario.safety.fence_side_m:g} m around "
                                 f"{list(scenario.safety.fence_centre_xy)}); expected it clear of "
