@@ -1,29 +1,28 @@
 """The in-line cell's model: a transfer along x, the robots beside it, a pool of parts; its ids.
 
-Built in code with MjSpec: the floor, the walking beam (cell.devices.walking_beam, instance
-`<transfer>/`) at `transfer.start_xy` turned `transfer.yaw_deg`, each robot on its pedestal
-(`<robot>/`) with a sealing nozzle at its flange (`<robot>/t/`, cell.devices.nozzle), and a pool
-of free box parts parked in the store outside the line (no sleeping islands: the beam lifts
-resting parts every cycle). `InlineMap` holds every id the plant
-needs by name, looked up once after compiling, and each nest's pose in the world (the part frame
-of a part registered there: its centre on the rests, x along the transfer).
+Built in code with MjSpec: the floor, the transfer (its kind's model, cell.build.inline_transfers:
+the walking beam, instance `<transfer>/`), each robot on its pedestal (`<robot>/`) with a sealing
+nozzle at its flange (`<robot>/t/`, cell.devices.nozzle), and a pool of free box parts parked in
+the store outside the line (no sleeping islands: the beam lifts resting parts every cycle).
+`InlineMap` holds every id the plant needs by name, looked up once after compiling, and each
+nest's pose in the world (the part frame of a part registered there: its centre on the rests,
+x along the transfer).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import mujoco
 import numpy as np
 
 from cell.build.assemble import (PEDESTAL_HALF_XY_M, RAW_RGBA, _add_pedestal_robot,
                                  park_position, part_half_extents, polygons_overlap)
-from cell.build.cellmap import RobotMap, _id, _sensor_adr, _subtree
-from cell.build.frames import rot_z, yaw_quat
-from cell.devices import attach_device
+from cell.build.cellmap import RobotMap, _id, _subtree
+from cell.build.frames import rot_z
+from cell.build.inline_transfers import transfer_model
 from cell.devices.nozzle import build_nozzle
-from cell.devices.walking_beam import (MIN_PART_WIDTH_M, STOP_GAP_M, STOP_HALF_THICK_M,
-                                      build_walking_beam)
 from cell.errors import ModelError, ScenarioError
 from cell.scenario import Scenario
 from cell.scenario.inline_check import nest_count
@@ -64,22 +63,10 @@ def nest_poses(scenario: Scenario) -> list[np.ndarray]:
 
 
 def check_inline_layout(scenario: Scenario) -> None:
-    """ScenarioError naming the key when the part does not fit the walking beam (a box on both
-    rails, short enough for its stops within a pitch) or a robot's pedestal stands on the
-    transfer or on another's."""
+    """ScenarioError naming the key when a robot's pedestal stands on the transfer (the band of
+    the part's width along it) or on another's."""
     file = scenario.source or scenario.name
     part, tf = scenario.part, scenario.transfer
-    if part.shape != "box":
-        raise ScenarioError(f"{file}: part.shape: expected box (a part resting on the walking "
-                            f"beam's rails), got '{part.shape}'")
-    if part.size_m[1] < MIN_PART_WIDTH_M:
-        raise ScenarioError(f"{file}: part.size_m: expected a part at least "
-                            f"{MIN_PART_WIDTH_M * 1000:.0f} mm wide (its y edge) to rest on both "
-                            f"rails of the walking beam, got {part.size_m[1] * 1000:.0f} mm")
-    stops_m = part.size_m[0] + 4.0 * (STOP_GAP_M + 2.0 * STOP_HALF_THICK_M)
-    if stops_m >= tf.pitch_m:
-        raise ScenarioError(f"{file}: transfer.pitch_m: expected more than the part's length "
-                            f"with its locating stops ({stops_m:.3f} m), got {tf.pitch_m:g}")
     half_x, half_y = part.size_m[0] / 2 + TRANSFER_OVERRUN_M, part.size_m[1] / 2
     band = np.array([[-half_x, -half_y], [tf.length_m + half_x, -half_y],
                      [tf.length_m + half_x, half_y], [-half_x, half_y]])
@@ -113,10 +100,8 @@ def build_inline_spec(scenario: Scenario) -> mujoco.MjSpec:
                    rgba=[0.55, 0.57, 0.6, 1])
     world.add_light(name="sun", pos=[0, 0, 4], dir=[0, 0, -1],
                     type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL)
-    n = nest_count(tf.length_m, tf.pitch_m)
-    beam = build_walking_beam(n, tf.pitch_m, tf.height_m, scenario.part.size_m, tf.lift_m)
-    attach_device(spec, beam, f"{tf.name}/", pos=(*tf.start_xy, 0.0),
-                  quat=tuple(yaw_quat(np.radians(tf.yaw_deg))))
+    add_transfer, _ = transfer_model(scenario)
+    add_transfer(spec, scenario)
     for robot in scenario.robots:
         _add_pedestal_robot(spec, robot, np.array(robot.base_xyz, dtype=float))
         flange = spec.site(f"{robot.name}/flange")
@@ -137,26 +122,11 @@ def build_inline_spec(scenario: Scenario) -> mujoco.MjSpec:
 
 
 @dataclass
-class TransferMap:
-    """Ids of the walking beam: its joints, servos, sensors and nests."""
-    name: str
-    lift_qpos: int
-    advance_qpos: int
-    lift_act: int
-    advance_act: int
-    lift_pos_adr: int
-    advance_pos_adr: int
-    nest_adr: tuple[int, ...]       # sensordata address of each nest's proximity sensor
-    beam_body: int
-    bodies: frozenset[int]
-
-
-@dataclass
 class InlineMap:
     """Every id of the compiled in-line cell by name; `robots` in scenario order."""
     model: mujoco.MjModel
     robots: list[RobotMap]
-    transfer: TransferMap
+    transfer: Any                   # the transfer kind's ids (cell.build.inline_transfers)
     part_bodies: np.ndarray
     part_qpos: np.ndarray
     part_dof: np.ndarray
@@ -201,21 +171,9 @@ def compile_inline(scenario: Scenario) -> InlineMap:
     except ValueError as exc:
         raise ModelError(f"{scenario.source or scenario.name}: the in-line cell's model does "
                          f"not compile: {exc}") from None
-    J, B, A, G = (mujoco.mjtObj.mjOBJ_JOINT, mujoco.mjtObj.mjOBJ_BODY,
-                  mujoco.mjtObj.mjOBJ_ACTUATOR, mujoco.mjtObj.mjOBJ_GEOM)
-    tf = scenario.transfer
-    p = f"{tf.name}/"
-    n = nest_count(tf.length_m, tf.pitch_m)
-    transfer = TransferMap(
-        name=tf.name,
-        lift_qpos=int(model.jnt_qposadr[_id(model, J, p + "lift")]),
-        advance_qpos=int(model.jnt_qposadr[_id(model, J, p + "advance")]),
-        lift_act=_id(model, A, p + "lift"), advance_act=_id(model, A, p + "advance"),
-        lift_pos_adr=_sensor_adr(model, p + "lift_pos"),
-        advance_pos_adr=_sensor_adr(model, p + "advance_pos"),
-        nest_adr=tuple(_sensor_adr(model, f"{p}nest{k}") for k in range(n)),
-        beam_body=_id(model, B, p + "beam"),
-        bodies=_subtree(model, _id(model, B, p + "walking_beam")))
+    J, B, G = mujoco.mjtObj.mjOBJ_JOINT, mujoco.mjtObj.mjOBJ_BODY, mujoco.mjtObj.mjOBJ_GEOM
+    _, transfer_map = transfer_model(scenario)
+    transfer = transfer_map(model, scenario)
     pool = part_pool(scenario)
     bodies = np.array([_id(model, B, f"part{i}") for i in range(pool)])
     joints = [_id(model, J, f"part{i}") for i in range(pool)]
