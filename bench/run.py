@@ -5,7 +5,8 @@
                         [--runs-only] [--partial PATH] [--json PATH]
     python bench/run.py --merge A.json B.json ... [--json PATH]
 
-For the default scenario, the double-gripper one and the two-machine cell, in one process:
+For the default scenario, the double-gripper one, the two-machine cell and the mobile cell
+(`mobile_rail`), in one process:
 - the real-time factor over a whole 8-hour shift (28,800 s simulated; 20-50 min of wall time
   each here, with a progress bar), or over a slice of `--slice-s` seconds extrapolated to the
   shift (`--quick`: 120 s slices and small sweeps, a check in a few minutes);
@@ -67,7 +68,9 @@ from layout_fit import try_layouts, verdict
 from run_figures import SHIFT_S, picture, table
 
 BENCH_DIR = Path(__file__).resolve().parent
-SCENARIOS = ("robot_centred", "robot_centred_double", "robot_centred_2mc")
+# The three robot-centred cells with targets, and the mobile cell (an arm on a floor track serving
+# three machining centres; the specification sets it no target, the table shows "-").
+SCENARIOS = ("robot_centred", "robot_centred_double", "robot_centred_2mc", "mobile_rail")
 SWEEP_ARRIVAL_PERIOD_S = 2.0           # faster than any cycle: the belt queue fills
 # The speed specification, second round: real-time factor over a whole shift, per cell (the
 # default cell's 100 is a shift in at most 288 s).

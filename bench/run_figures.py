@@ -41,7 +41,7 @@ def table(results: dict[str, Any]) -> None:
     con.print(t)
     for r in results["runs"]:
         targets = results["targets"]
-        con.print(_verdict(r, targets["rtf_by_scenario"].get(r["scenario"], targets["rtf"])))
+        con.print(_verdict(r, targets["rtf_by_scenario"].get(r["scenario"])))
     if not results["parts_sweep"] and not results["machines_sweep"] and "scaling" not in results:
         return   # --runs-only or a merge: the whole-run table alone
     s = Table(title="cost as the work grows (parts in the system)")
@@ -78,8 +78,9 @@ def _ceiling(rep: dict[str, Any]) -> str:
     return "-" if a is None else f"{a:.0f}" + ("" if b is None else f" ({b:.0f})")
 
 
-def _verdict(r: dict[str, Any], target: float) -> str:
-    """Whether the target real-time factor is within reach of the physics alone."""
+def _verdict(r: dict[str, Any], target: float | None) -> str:
+    """Whether the target real-time factor is within reach of the physics alone (a cell without
+    a target, the mobile one: the ceiling alone)."""
     rep = r.get("replay", {})
     a, b = rep.get("physics_ceiling_rtf"), rep.get("physics_floor_ceiling_rtf")
     if not rep:
@@ -91,9 +92,10 @@ def _verdict(r: dict[str, Any], target: float) -> str:
             f"{rep['stepped']} steps); RTF {b:.0f} if every step cost the cheapest 5 % "
             f"({rep['raw_us_per_step_p05']:.0f} us). Step {1e3 * r['dt_s']:g} ms; the largest "
             f"that divides the {1e3 * r['scan_s']:g} ms scan and the "
-            f"{1e3 * r['path_period_s']:g} ms path period: {1e3 * r['largest_dt_s']:g} ms. "
-            f"Target {target:g}: {'within' if max(a, b) >= target else 'beyond'} reach of the "
-            f"physics.")
+            f"{1e3 * r['path_period_s']:g} ms path period: {1e3 * r['largest_dt_s']:g} ms."
+            + ("" if target is None else
+               f" Target {target:g}: {'within' if max(a, b) >= target else 'beyond'} reach of "
+               "the physics."))
 
 
 def picture(results: dict[str, Any], path: Path) -> None:
