@@ -11,7 +11,9 @@ one phase of the cycle, the first that holds of: the robot moving with a part he
 active), the robot moving empty, a part clamped in a machine (clamp closed switch), the belt
 running, the rest (robot still, nothing clamped, belt stopped); coasted periods (no physics) are
 counted apart. Prints and writes (bench/results/physics_profile.json) per phase: simulated
-seconds, steps, CPU us per step, mean ncon and nefc, and its share of the physics time; and per
+seconds, steps, CPU us per step (the process's CPU clock around each call), mean ncon and nefc,
+and its share of the physics time; Python's CPU per PLC scan (the run's CPU less the physics and
+the profiler's own probing); and per
 geom-pair group the mean live contacts per step over the run.
 
 What taking a part's contacts out of the solver would save, measured before building it: every
@@ -43,6 +45,12 @@ BENCH_DIR = Path(__file__).resolve().parent
 PHASES = ("moving_held", "moving_empty", "clamped", "belt_running", "rest")
 WHAT_IF_EVERY = 7              # every 7th physics call of a phase with a part to free is replayed
 WHAT_IF_PHASES = ("clamped", "moving_held")
+# MuJoCo's stage timers read (mjcb_time = the process's CPU clock, on a shadow copy of every
+# WHAT_IF_EVERY-th call only: the callback costs a little at each timer).
+STAGES = ("mjTIMER_POS_KINEMATICS", "mjTIMER_POS_INERTIA", "mjTIMER_COL_BROAD",
+          "mjTIMER_COL_NARROW", "mjTIMER_POS_MAKE", "mjTIMER_POS_PROJECT", "mjTIMER_VELOCITY",
+          "mjTIMER_ACTUATION", "mjTIMER_CONSTRAINT", "mjTIMER_ADVANCE", "mjTIMER_STEP")
+_STAGE_IDS = [int(mujoco.mjtTimer.__members__[k]) for k in STAGES]
 
 
 def geom_groups(m: mujoco.MjModel, part_bodies: np.ndarray) -> tuple[np.ndarray, list[str]]:
@@ -106,6 +114,21 @@ def profile(scenario: str, sim_s: float) -> dict[str, Any]:
     held_part_geoms = {int(e): int(cell.cmap.part_geoms[i]) for g in plant.grippers.values()
                        for i, e in enumerate(np.asarray(g.tool.welds).ravel()) if e >= 0}
     calls, probe = [0], [0.0]
+    stage_s = {p: np.zeros(len(STAGES)) for p in PHASES}
+    stage_steps = {p: 0 for p in PHASES}
+    shadow_t = mujoco.MjData(m)
+
+    def time_stages(p: str, nstep: int) -> None:
+        """MuJoCo's own stage timers over this call, on a shadow copy (module docstring)."""
+        mujoco.mj_copyData(shadow_t, m, d)
+        before = np.array([shadow_t.timer[i].duration for i in _STAGE_IDS])
+        mujoco.set_mjcb_time(time.process_time)
+        try:
+            mujoco.mj_step(m, shadow_t, nstep=nstep)
+        finally:
+            mujoco.set_mjcb_time(None)
+        stage_s[p] += np.array([shadow_t.timer[i].duration for i in _STAGE_IDS]) - before
+        stage_steps[p] += nstep
 
     def freed_geoms(p: str) -> list[int]:
         """The part geoms whose contacts the what-if takes out in phase p."""
@@ -129,12 +152,12 @@ def profile(scenario: str, sim_s: float) -> dict[str, Any]:
         f = what_if[p]
         # The two in alternating order, call by call (the second of two runs finds warm caches).
         for which in ((0, 1) if int(f["calls"]) % 2 == 0 else (1, 0)):
-            w0 = time.perf_counter()
+            w0 = time.process_time()
             if which == 0:
                 mujoco.mj_step(m, shadow_a, nstep=nstep)
             else:
                 mujoco.mj_step(m_free, shadow_b, nstep=nstep)
-            f["freed_s" if which else "as_is_s"] += time.perf_counter() - w0
+            f["freed_s" if which else "as_is_s"] += time.process_time() - w0
         m_free.geom_contype[geoms] = m.geom_contype[geoms]
         m_free.geom_conaffinity[geoms] = m.geom_conaffinity[geoms]
         f["calls"] += 1
@@ -155,11 +178,13 @@ def profile(scenario: str, sim_s: float) -> dict[str, Any]:
         return "rest"
 
     def step(model: mujoco.MjModel, data: mujoco.MjData, nstep: int = 1) -> None:
-        t_in = time.perf_counter()
+        t_in = time.process_time()
         p = phase()
         calls[0] += 1
-        if p in what_if and calls[0] % WHAT_IF_EVERY == 0:
-            replay_what_if(p, nstep)
+        if calls[0] % WHAT_IF_EVERY == 0:
+            time_stages(p, nstep)
+            if p in what_if:
+                replay_what_if(p, nstep)
         c0, w0 = time.process_time(), time.perf_counter()
         mujoco.mj_step(model, data, nstep=nstep)
         w1, c1 = time.perf_counter(), time.process_time()
@@ -175,7 +200,7 @@ def profile(scenario: str, sim_s: float) -> dict[str, Any]:
             gg = groups[data.contact.geom[:data.ncon]]
             lo, hi = np.minimum(gg[:, 0], gg[:, 1]), np.maximum(gg[:, 0], gg[:, 1])
             np.add.at(pair_steps, (lo, hi), nstep)
-        probe[0] += time.perf_counter() - t_in - (w1 - w0)   # the profiler's own cost
+        probe[0] += time.process_time() - t_in - (c1 - c0)   # the profiler's own CPU cost
 
     sim.step_fn = step
     c0, w0 = time.process_time(), time.perf_counter()
@@ -187,12 +212,16 @@ def profile(scenario: str, sim_s: float) -> dict[str, Any]:
     for p in PHASES:
         a = acc[p]
         n = max(a["steps"], 1)
-        # Per-call CPU clocks are coarse; the wall split over the run, scaled to its CPU, is not.
-        cpu_share = a["wall_s"] / max(wall_phys[0], 1e-12)
+        # The process's CPU clock (ns resolution): on a loaded machine the wall clock also counts
+        # the waits for a core.
+        cpu_share = a["cpu_s"] / max(cpu_phys[0], 1e-12)
         phases[p] = {"sim_s": a["steps"] * dt, "steps": int(a["steps"]),
                      "us_per_step_cpu": cpu_share * cpu_phys[0] / n * 1e6,
                      "mean_ncon": a["ncon"] / n, "mean_nefc": a["nefc"] / n,
-                     "physics_share": cpu_share}
+                     "physics_share": cpu_share,
+                     # MuJoCo's stages, us of CPU per step (sampled calls, callback included)
+                     "stages_us_per_step": {k.removeprefix("mjTIMER_").lower(): v / max(stage_steps[p], 1) * 1e6
+                                            for k, v in zip(STAGES, stage_s[p])}}
     coasted = sim.quiet.skipped_s if sim.quiet is not None else 0.0
     pairs = {f"{gnames[i]}-{gnames[j]}": pair_steps[i, j] / max(stepped, 1)
              for i in range(ng) for j in range(i, ng) if pair_steps[i, j]}
@@ -201,19 +230,17 @@ def profile(scenario: str, sim_s: float) -> dict[str, Any]:
         n = max(f["steps"], 1)
         replays[p] = {"calls": int(f["calls"]), "steps": int(f["steps"]),
                       "freed_over_as_is": f["freed_s"] / f["as_is_s"] if f["as_is_s"] else None,
-                      "as_is_us_per_step": f["as_is_s"] / n * 1e6,
-                      "freed_us_per_step": f["freed_s"] / n * 1e6,
+                      "as_is_us_per_step_cpu": f["as_is_s"] / n * 1e6,
+                      "freed_us_per_step_cpu": f["freed_s"] / n * 1e6,
                       "as_is_nefc": f["as_is_nefc"] / n, "freed_nefc": f["freed_nefc"] / n,
                       "as_is_ncon": f["as_is_ncon"] / n, "freed_ncon": f["freed_ncon"] / n}
-    # Python: the run's CPU less the physics and the profiler's own probing (wall, scaled by the
-    # run's CPU over wall), per PLC scan.
-    busy = min(1.0, cpu / max(wall, 1e-9))
+    # Python: the run's CPU less the physics and the profiler's own probing, per PLC scan.
     scans = round(sim.t / sc.run.scan_s)
-    python_cpu = cpu - cpu_phys[0] - probe[0] * busy
+    python_cpu = cpu - cpu_phys[0] - probe[0]
     return {"scenario": scenario, "sim_s": sim.t, "what_if": replays, "scans": scans,
             "python_us_per_scan_cpu": python_cpu / max(scans, 1) * 1e6,
             "physics_us_per_sim_s_cpu": cpu_phys[0] / max(sim.t, 1e-9) * 1e6,
-            "python_share_cpu": python_cpu / max(cpu - probe[0] * busy, 1e-9), "cpu_s": cpu, "wall_s": wall,
+            "python_share_cpu": python_cpu / max(cpu - probe[0], 1e-9), "probe_cpu_s": probe[0], "cpu_s": cpu, "wall_s": wall,
             "physics_cpu_s": cpu_phys[0], "physics_share_cpu": cpu_phys[0] / max(cpu, 1e-9),
             "steps_stepped": int(stepped), "coasted_s": coasted,
             "coasted_fraction": coasted / max(sim.t, 1e-9), "phases": phases,
@@ -243,9 +270,13 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     for p, f in r["what_if"].items():
         if f["freed_over_as_is"] is not None:
             print(f"what-if {p}: part's contacts out: raw step {f['freed_over_as_is']:.2f} of as is "
-                  f"({f['as_is_us_per_step']:.0f} -> {f['freed_us_per_step']:.0f} us wall), ncon "
+                  f"({f['as_is_us_per_step_cpu']:.0f} -> {f['freed_us_per_step_cpu']:.0f} us CPU), ncon "
                   f"{f['as_is_ncon']:.1f} -> {f['freed_ncon']:.1f}, nefc {f['as_is_nefc']:.1f} -> "
                   f"{f['freed_nefc']:.1f} ({f['calls']} calls)")
+    short = [k.removeprefix("mjTIMER_").lower() for k in STAGES]
+    print("MuJoCo's stages, us CPU per step (sampled): " + " ".join(short))
+    for p, f in r["phases"].items():
+        print(f"  {p:14s} " + " ".join(f"{f['stages_us_per_step'][k]:.1f}" for k in short))
     print("live contacts per stepped step, by geom-pair group:")
     for k, v in r["mean_contacts_by_pair"].items():
         print(f"  {k:20s} {v:5.2f}")
