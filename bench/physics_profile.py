@@ -21,7 +21,9 @@ What taking a part's contacts out of the solver would save, measured before buil
 two shadow MjData and the same call is made on each, once with the model as it is and once with
 the clamped (touching the fixture seat or clamp jaw) or held (welded) part's geoms taken out of
 collision (contype = conaffinity = 0 on a model copy, set back after the call), the two in
-alternating order; the raw step times and the constraint rows of the two are summed (`what_if` in the JSON). A weld holding the part in
+alternating order, each timed on its second call (the first settles the solver's warm start
+to its own constraint set); the raw step times and the constraint rows of the two are summed
+(`what_if` in the JSON). A weld holding the part in
 their place would add its 6 rows (and a jaw lock 1), which the contact-free copy does not carry.
 Nothing here asserts on wall time.
 """
@@ -29,6 +31,7 @@ Nothing here asserts on wall time.
 from __future__ import annotations
 
 import argparse
+import copy
 import json
 import time
 from collections import defaultdict
@@ -88,7 +91,6 @@ def geom_groups(m: mujoco.MjModel, part_bodies: np.ndarray) -> tuple[np.ndarray,
 
 def _model_copy(m: mujoco.MjModel) -> mujoco.MjModel:
     """An independent copy of compiled model m (its masks can change without touching m)."""
-    import copy
     return copy.deepcopy(m)
 
 
@@ -106,11 +108,12 @@ def profile(scenario: str, sim_s: float) -> dict[str, Any]:
     motion = sim.quiet.motion if sim.quiet is not None else sim.robot
     acc: dict[str, dict[str, float]] = {p: defaultdict(float) for p in PHASES}
     pair_steps = np.zeros((ng, ng))
-    cpu_phys, wall_phys = [0.0], [0.0]
+    cpu_phys = [0.0]
     m_free = _model_copy(m)
     shadow_a, shadow_b = mujoco.MjData(m), mujoco.MjData(m_free)
     what_if = {p: defaultdict(float) for p in WHAT_IF_PHASES}
-    part_group, holder_groups = gnames.index("part"), {gnames.index("fixture"), gnames.index("clamp")}
+    part_group = gnames.index("part")
+    holder_groups = {gnames.index("fixture"), gnames.index("clamp")}
     held_part_geoms = {int(e): int(cell.cmap.part_geoms[i]) for g in plant.grippers.values()
                        for i, e in enumerate(np.asarray(g.tool.welds).ravel()) if e >= 0}
     calls, probe = [0], [0.0]
@@ -149,6 +152,11 @@ def profile(scenario: str, sim_s: float) -> dict[str, Any]:
         mujoco.mj_copyData(shadow_b, m_free, d)
         m_free.geom_contype[geoms] = 0
         m_free.geom_conaffinity[geoms] = 0
+        # One untimed call each first: the copied warm start (qacc_warmstart) is the as-is
+        # constraint set's, which the freed copy's first solve would pay for once, not in
+        # steady state.
+        mujoco.mj_step(m, shadow_a, nstep=nstep)
+        mujoco.mj_step(m_free, shadow_b, nstep=nstep)
         f = what_if[p]
         # The two in alternating order, call by call (the second of two runs finds warm caches).
         for which in ((0, 1) if int(f["calls"]) % 2 == 0 else (1, 0)):
@@ -195,7 +203,6 @@ def profile(scenario: str, sim_s: float) -> dict[str, Any]:
         a["ncon"] += data.ncon * nstep
         a["nefc"] += data.nefc * nstep
         cpu_phys[0] += c1 - c0
-        wall_phys[0] += w1 - w0
         if data.ncon:
             gg = groups[data.contact.geom[:data.ncon]]
             lo, hi = np.minimum(gg[:, 0], gg[:, 1]), np.maximum(gg[:, 0], gg[:, 1])
@@ -220,8 +227,9 @@ def profile(scenario: str, sim_s: float) -> dict[str, Any]:
                      "mean_ncon": a["ncon"] / n, "mean_nefc": a["nefc"] / n,
                      "physics_share": cpu_share,
                      # MuJoCo's stages, us of CPU per step (sampled calls, callback included)
-                     "stages_us_per_step": {k.removeprefix("mjTIMER_").lower(): v / max(stage_steps[p], 1) * 1e6
-                                            for k, v in zip(STAGES, stage_s[p])}}
+                     "stages_us_per_step": {
+                         k.removeprefix("mjTIMER_").lower(): v / max(stage_steps[p], 1) * 1e6
+                         for k, v in zip(STAGES, stage_s[p])}}
     coasted = sim.quiet.skipped_s if sim.quiet is not None else 0.0
     pairs = {f"{gnames[i]}-{gnames[j]}": pair_steps[i, j] / max(stepped, 1)
              for i in range(ng) for j in range(i, ng) if pair_steps[i, j]}
@@ -240,7 +248,8 @@ def profile(scenario: str, sim_s: float) -> dict[str, Any]:
     return {"scenario": scenario, "sim_s": sim.t, "what_if": replays, "scans": scans,
             "python_us_per_scan_cpu": python_cpu / max(scans, 1) * 1e6,
             "physics_us_per_sim_s_cpu": cpu_phys[0] / max(sim.t, 1e-9) * 1e6,
-            "python_share_cpu": python_cpu / max(cpu - probe[0], 1e-9), "probe_cpu_s": probe[0], "cpu_s": cpu, "wall_s": wall,
+            "python_share_cpu": python_cpu / max(cpu - probe[0], 1e-9), "probe_cpu_s": probe[0],
+            "cpu_s": cpu, "wall_s": wall,
             "physics_cpu_s": cpu_phys[0], "physics_share_cpu": cpu_phys[0] / max(cpu, 1e-9),
             "steps_stepped": int(stepped), "coasted_s": coasted,
             "coasted_fraction": coasted / max(sim.t, 1e-9), "phases": phases,
