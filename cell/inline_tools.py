@@ -77,4 +77,6 @@ def describe_inline(scenario: Scenario) -> str:
     estimate, breakdown = cell.analytic()
     parts = ", ".join(f"{k} {v:.2f}" for k, v in breakdown.items())
     tail = (f"analytic cycle Tc = max(station times) + index time = {estimate:.2f} s ({parts})")
+    if hasattr(cell, "describe_programs"):   # programs by part type (non_synchronous)
+        programs, tail = cell.describe_programs()
     return "\n\n".join([header, *tables, *programs, tail])

@@ -33,7 +33,9 @@ def station_signals(tf: str, st: str) -> tuple[SignalDecl, ...]:
             SignalDecl(f"{p}.tag", "INT", "", "part type read from the carrier's tag ('' none)"),
             SignalDecl(f"{p}.carrier", "INT", -1, "carrier number read from the tag (-1 none)"),
             SignalDecl(f"{p}.buffer_count", "INT", 0,
-                       "carriers in the buffer before the station (measured on the plant)"))
+                       "carriers in the buffer before the station (measured on the plant)"),
+            SignalDecl(f"{st}.part_in_position", "DI", False,
+                       "carrier located at the station: lift up, a tag in the reader's range"))
 
 
 def load_signals(tf: str) -> tuple[SignalDecl, ...]:

@@ -14,6 +14,7 @@ States: `empty` (no carrier), `loading`, `loaded` (blocked until the first buffe
 from __future__ import annotations
 
 import random
+import dataclasses
 from dataclasses import dataclass
 
 from cell.signals import SignalImage
@@ -64,6 +65,8 @@ class LoadConfig:
 class LoadController(RunsTable):
     """Runs `LOAD_TABLE` once per PLC scan."""
 
+    timeline_role = "transfer"    # its lane in the timeline (cell.timeline)
+
     def __init__(self, config: LoadConfig) -> None:
         self.config = c = config
         p, q = c.name, f"{c.loop}.{c.first_stop}"
@@ -102,7 +105,7 @@ class LoadController(RunsTable):
             "close_gate": Action("close_gate", lambda img: img.__setitem__(s["gate_open"], False),
                                  (), f"{s['gate_open']} off"),
         }
-        self.sm = StateMachine(LOAD_TABLE, conds, acts, s["state"])
+        self.sm = StateMachine(dataclasses.replace(LOAD_TABLE, name=f"{LOAD_TABLE.name} {c.name}"), conds, acts, s["state"])
 
     def declare(self, image: SignalImage) -> None:
         """Declare the counters and the state."""

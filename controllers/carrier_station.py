@@ -4,7 +4,8 @@ Inputs: `<tf>.<st>.arrival` (a carrier's lug at the gate), `.tag` (its part type
 `.lift_up` / `.lift_down`, `.gate_closed`, the robot side's `<tf>.<st>.work_done`, and the
 downstream zone's `released` counters and buffer-full sensor (debounced: a lug passing the beam
 is not a full buffer). Outputs: `.lift`, `.gate_open`, `.program` (the seam the part type picks
-from the station's programs, '' none), `.work_start`, the counter `.released`.
+from the station's programs, '' none), `.work_start`, the counter `.released` (`work_start` and
+`work_done` may be named otherwise: the in-line station controller's ready and done).
 States: `starved` (no carrier), `lifting`, `working` (the robot traces the program), `done`
 (blocked until the downstream zone has room), `lowering`, `releasing` (gate down until the lug
 has left), `closing`. A carrier whose part type has no program here (or an empty carrier) is
@@ -15,6 +16,7 @@ next zone's capacity, and its buffer-full sensor clear for the debounce time.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 
 from cell.signals import SignalImage
@@ -60,6 +62,8 @@ class StationStopConfig:
     next_has_full_sensor: bool = True
     programs: dict[str, str] = field(default_factory=dict)
     full_debounce_s: float = 0.3
+    start_signal: str = ""          # the robot side's "work the part" (default <name>.work_start)
+    done_signal: str = ""           # the robot side's "done" (default <name>.work_done)
 
     @property
     def name(self) -> str:
@@ -90,12 +94,16 @@ class FullSensor:
 class StationStopController(RunsTable):
     """Runs `STATION_STOP_TABLE` for one station once per PLC scan."""
 
+    timeline_role = "transfer"    # its lane in the timeline (cell.timeline)
+
     def __init__(self, config: StationStopConfig) -> None:
         self.config = c = config
         p, q = c.name, f"{c.loop}.{c.next_stop}"
         self.sig = {k: f"{p}.{k}" for k in ("arrival", "tag", "carrier", "lift", "lift_up",
                                                "lift_down", "gate_open", "gate_closed", "program",
                                                "work_start", "work_done", "released", "state")}
+        self.sig["work_start"] = c.start_signal or self.sig["work_start"]
+        self.sig["work_done"] = c.done_signal or self.sig["work_done"]
         self.next_released = f"{q}.released"
         self.full = FullSensor(f"{q}.buffer_full", c.full_debounce_s) if c.next_has_full_sensor else None
         self.part_type = ""
@@ -141,7 +149,7 @@ class StationStopController(RunsTable):
             "close_gate": Action("close_gate", lambda img: img.__setitem__(s["gate_open"], False),
                                  (), f"{s['gate_open']} off"),
         }
-        self.sm = StateMachine(STATION_STOP_TABLE, conds, acts, s["state"])
+        self.sm = StateMachine(dataclasses.replace(STATION_STOP_TABLE, name=f"{STATION_STOP_TABLE.name} {c.name}"), conds, acts, s["state"])
 
     def declare(self, image: SignalImage) -> None:
         """Declare the station's handshake with the robot side and its counter."""

@@ -14,6 +14,7 @@ landing is clear), `moving`, `discharging` (strands running outward until the pl
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 from cell.signals import SignalImage
@@ -69,6 +70,8 @@ class UnitConfig:
 class UnitController(RunsTable):
     """Runs `UNIT_TABLE` for one elevator once per PLC scan."""
 
+    timeline_role = "transfer"    # its lane in the timeline (cell.timeline)
+
     def __init__(self, config: UnitConfig) -> None:
         self.config = c = config
         u, s = c.name, f"{c.loop}.{c.stop}"
@@ -116,7 +119,7 @@ class UnitController(RunsTable):
             "close_gate": Action("close_gate", lambda img: img.__setitem__(g["gate_open"], False),
                                  (), f"{g['gate_open']} off"),
         }
-        self.sm = StateMachine(UNIT_TABLE, conds, acts, g["state"])
+        self.sm = StateMachine(dataclasses.replace(UNIT_TABLE, name=f"{UNIT_TABLE.name} {c.name}"), conds, acts, g["state"])
 
     def declare(self, image: SignalImage) -> None:
         """Declare the stop's counter and the unit's state."""

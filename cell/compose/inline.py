@@ -197,6 +197,9 @@ def _zones(scenario: Scenario, stations: list[tuple[StationSpec, StationProgram,
 def build_inline_cell(scenario: Scenario, recorder: Any = None) -> InlineCell:
     """Compose plant, programs and controllers of an in-line cell."""
     source = scenario.source or scenario.name
+    if scenario.transfer.kind == "non_synchronous":    # carriers: cell.compose.inline_nsync
+        from cell.compose.inline_nsync import build_nsync_cell
+        return build_nsync_cell(scenario, recorder)
     builder = TRANSFERS.get(scenario.transfer.kind)
     if builder is None:
         raise ScenarioError(f"{source}: transfer.kind: '{scenario.transfer.kind}' is not built "

@@ -155,6 +155,39 @@ class CarrierLineCell(InlineCell):
         breakdown["handling_s"] = handling_time_s(self.scenario)
         return max(times.values()), breakdown
 
+    def describe_programs(self) -> tuple[list[str], str]:
+        """Each station robot's program per part type with the planned time of every move,
+        and the analytic estimate (what `workcell sequence` prints)."""
+        rate = self.scenario.run.path_rate_hz
+        out = []
+        for st in self.stations:
+            robot = st.robot
+            rows = [f"robot {robot.name} at station {st.spec.name}: program by the tag's part type"]
+            for kind in shares(self.scenario):
+                if kind not in robot.programs:
+                    rows.append(f"  part type {kind}: no program (the carrier passes)")
+                    continue
+                keep = (robot.program, robot.frame)
+                robot.select(kind)
+                try:
+                    phases = robot.plan(0.0, robot.q_home)
+                finally:
+                    robot.program, robot.frame = keep
+                seam = st.spec.programs.get(kind, st.spec.seam)
+                rows.append(f"  part type {kind}: seam {seam}")
+                total = 0.0
+                for p in phases:
+                    t = (len(p.q) - 1) / rate
+                    total += t
+                    rows.append(f"    {p.name:<12}  {'on' if p.process else '-':<7}  {t:6.3f}")
+                rows.append(f"    station time (robot motion): {total:.3f} s")
+            out.append("\n".join(rows))
+        estimate, breakdown = self.analytic()
+        parts = ", ".join(f"{k} {v:.2f}" for k, v in breakdown.items())
+        tail = (f"analytic cycle Tc = the bottleneck's mean over the mix of (program + carrier "
+                f"exchange) = {estimate:.2f} s ({parts})")
+        return out, tail
+
 
 def build_nsync_cell(scenario: Scenario, recorder: Any = None) -> CarrierLineCell:
     """Compose plant, programs and controllers of a non-synchronous in-line cell."""

@@ -25,8 +25,8 @@ PLATE_THICKNESS_M = 0.02
 LUG_LENGTH_M = 0.02          # along the travel
 LUG_HALF_WIDTH_M = 0.02
 LUG_DEPTH_M = 0.02           # below the plate
-HOLE_HALF_X_M = 0.010        # locating hole 20 x 24 mm
-HOLE_HALF_Y_M = 0.012
+HOLE_HALF_X_M = 0.0085       # locating hole 17 x 17 mm: the 16 mm pin locates it to +-0.5 mm
+HOLE_HALF_Y_M = 0.0085
 CARRIER_MASS_KG = 3.0        # plate and fixture with its part, chosen
 # Twin strands: 30 mm wide belts under the carrier's two sides, centres 0.07 m off the centreline.
 STRAND_Y_M = 0.07
@@ -46,7 +46,8 @@ GATE_DOWN_TOP_BELOW_M = 0.030
 LIFT_CLEAR_M = 0.008
 LIFT_DOWN_TOP_BELOW_M = 0.030
 LIFT_HALF_WIDTH_M = 0.045
-PIN_RADIUS_M = 0.008         # 16 mm pin in the 20 x 24 mm hole: +-2 mm in x
+PIN_RADIUS_M = 0.008         # 16 mm pin with a round nose: entering the hole it centres the
+                             # carrier (up to its radius off), then holds it to +-0.5 mm
 PIN_LENGTH_M = 0.025
 # Sensors: proximity beams looking up from under the lane; the lug reads nearer than the plate.
 SENSOR_BELOW_M = 0.06

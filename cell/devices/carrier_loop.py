@@ -15,7 +15,7 @@ strands `unit_<u>_l` / `_r` (their own surface velocity) and presence beams `uni
 (carrier against the end wall) and `unit_<u>_edge` (a carrier over the hand-over edge).
 Presence beams `entry` (forward lane after the up elevator) and `landing` (return lane after the
 down elevator). Carriers `carrier<k>` (free joints) with sites `tag<k>` (the tag, plate bottom
-centre) and `part<k>` (the part's frame: plate top centre) and the part's visual box `part<k>`.
+centre) and `part<k>` (the part's frame: the part box's centre) and the part's visual box `part<k>`.
 Sources of the numbers: the constants of `cell.devices.carrier_geometry` and below.
 """
 
@@ -34,7 +34,7 @@ LIFT_STROKE_M = G.LIFT_DOWN_TOP_BELOW_M + G.LIFT_CLEAR_M
 # Servos (position actuators, gravity compensated bodies), chosen for a critically damped
 # response much faster than the motion ramps the block commands: omega = sqrt(kp / m).
 GATE_MASS_KG, GATE_KP_N_M, GATE_KV_NS_M, GATE_FORCE_N = 0.3, 20_000.0, 160.0, 300.0
-LIFT_MASS_KG, LIFT_KP_N_M, LIFT_KV_NS_M, LIFT_FORCE_N = 1.0, 40_000.0, 800.0, 600.0
+LIFT_MASS_KG, LIFT_KP_N_M, LIFT_KV_NS_M, LIFT_FORCE_N = 1.0, 150_000.0, 1_550.0, 1_500.0
 UNIT_MASS_KG, UNIT_KP_N_M, UNIT_KV_NS_M, UNIT_FORCE_N = 4.0, 60_000.0, 1_300.0, 1_500.0
 # Friction: acetal belt strands on the steel carrier 0.3 (belt makers' tables), UHMW-PE guides
 # and the hardened blade 0.15 (as models/conveyor).
@@ -215,7 +215,7 @@ def _add_carrier(spec, k: int, x: float, level: float, pitch: float, box) -> Non
     m_mid = 0.08 * G.CARRIER_MASS_KG
     for side, (y0, y1) in (("l", (hy, hw)), ("r", (-hw, -hy))):
         box(body, f"carrier{k}_{side}", (-half, y0, 0.0), (half, y1, t), CARRIER_RGBA, mass=m_side,
-            visual=False, bits=(0, BIT_GUIDE))
+            visual=False, bits=(0, BIT_GUIDE | BIT_PIN))
     for end, (x0, x1) in (("front", (hx, half)), ("back", (-half, -hx))):
         box(body, f"carrier{k}_{end}", (x0, -hy, 0.0), (x1, hy, t), CARRIER_RGBA, mass=m_mid,
             visual=False, bits=(0, BIT_PIN))
@@ -238,7 +238,8 @@ def _add_carrier(spec, k: int, x: float, level: float, pitch: float, box) -> Non
     body.add_geom(default=vis, type=_BOX, pos=[0.0, 0.0, t / 2], size=[half, hw, t / 2],
                   rgba=list(CARRIER_RGBA))
     body.add_site(name=f"tag{k}", pos=[0.0, 0.0, 0.0], size=[0.005, 0, 0], group=4)
-    body.add_site(name=f"part{k}", pos=[0.0, 0.0, t], size=[0.005, 0, 0], group=4)
+    body.add_site(name=f"part{k}", pos=[0.0, 0.0, t + PART_SIZE_M[2] / 2], size=[0.005, 0, 0],
+                  group=4)
     px, py, pz = PART_SIZE_M
     body.add_geom(default=vis, name=f"part{k}", type=_BOX, pos=[0.0, 0.0, t + pz / 2],
                   size=[px / 2, py / 2, pz / 2], rgba=[*PART_RGBA[:3], 0.0])

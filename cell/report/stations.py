@@ -70,6 +70,9 @@ def transfer_section(cell: Any, stations: dict[str, Any]) -> dict[str, Any]:
     if not getattr(cell, "inline", False):
         return {"kind": None}
     sc = cell.scenario
+    if sc.transfer.kind == "non_synchronous":
+        from cell.report.nsync_report import nsync_transfer_section
+        return nsync_transfer_section(cell, stations)
     if sc.transfer.kind != "intermittent":
         return {"kind": sc.transfer.kind, "name": sc.transfer.name}
     ctrl = cell.transfer.controllers[0]

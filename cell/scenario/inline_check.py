@@ -19,7 +19,7 @@ from cell.errors import ScenarioError
 # Tables of the machine-tending layouts that an in-line cell does not have.
 NOT_IN_LINE = ("conveyor", "machine", "machines", "pallet", "pallets", "rail", "robot")
 # The in-line cell's own tables.
-IN_LINE_ONLY = ("transfer", "stations", "seams")
+IN_LINE_ONLY = ("transfer", "stations", "seams", "part_types")
 # A station's x_m lies on a nest within this, m.
 NEST_TOL_M = 1e-6
 # Shortest segment of a seam, m; an arc's points farther than this from one line.
@@ -69,8 +69,13 @@ def with_inline(scenario: Any, data: dict[str, Any], file: str) -> Any:
         if r.kind != "arm6":
             raise ScenarioError(f"{file}: robots[{k}].kind: expected arm6 at an in-line station "
                                 f"(its seam is traced with Pieper's closed-form IK), got '{r.kind}'")
-    _check_transfer(scenario.transfer, file)
-    _check_stations(scenario, robots, file)
+    from cell.scenario.nsync_check import check_nsync, no_nsync_keys
+    if scenario.transfer.kind == "non_synchronous":   # carriers: stations anywhere, buffers
+        check_nsync(scenario, robots, file)
+    else:
+        no_nsync_keys(scenario, data, file)
+        _check_transfer(scenario.transfer, file)
+        _check_stations(scenario, robots, file)
     for k, seam in enumerate(scenario.seams):
         _check_seam(seam, f"seams[{k}]", file)
     return dataclasses.replace(scenario, robots=robots, robot=robots[0])

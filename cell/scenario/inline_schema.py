@@ -36,6 +36,17 @@ class TransferSpec:
                              "(the part rides on friction: below mu g)")
     lift_m: float = spec(0.02, lo=0.005, hi=0.1, doc="walking beam lift above the rests, m")
     lift_speed_mps: float = spec(0.1, lo=0.01, hi=1.0, doc="highest lift speed, m/s")
+    # non_synchronous (power and free): carriers on an accumulating belt loop; `speed_mps` is the
+    # belt speed, `pitch_m` the carrier length (carriers queue at this pitch).
+    carriers: int = spec(8, lo=2, hi=200, doc="non_synchronous: carriers in the closed loop")
+    buffer_capacity: int = spec(2, lo=0, hi=50, doc="non_synchronous: carriers the buffer "
+                                "before each station holds")
+    lift_time_s: float = spec(0.4, lo=0.05, hi=10.0, doc="non_synchronous: lift-and-locate "
+                              "stroke time (up or down), s")
+    load_x_m: float = spec(0.6, lo=0.0, hi=30.0, doc="non_synchronous: the load / unload "
+                           "station along the transfer, m")
+    load_time_s: float = spec(1.0, lo=0.0, hi=600.0, doc="non_synchronous: unload the finished "
+                              "part and load the next, s")
 
 
 @dataclass(frozen=True)
@@ -66,3 +77,6 @@ class StationSpec:
                                "the seam before the part is rejected, mm")
     approach_m: float = spec(0.05, lo=0.005, hi=0.3, doc="approach and depart distance along "
                              "the tool axis above the seam's ends, m")
+    programs: dict[str, str] = spec(factory=dict, doc="non_synchronous: the seam each part type's tag "
+                                    "selects here ('' lets that type pass); types not listed "
+                                    "get `seam`")

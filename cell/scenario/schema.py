@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 from cell.scenario.events import EventSpec
 from cell.scenario.inline_schema import SeamSpec, StationSpec, TransferSpec
+from cell.scenario.nsync_schema import PartTypeSpec
 from cell.scenario.safety_schema import SafetySpec
 from cell.scenario.schema_fields import spec
 
@@ -181,6 +182,8 @@ class Scenario:
     stations: tuple[StationSpec, ...] = spec((), doc="[[stations]]: the in-line cell's robot "
                                              "stations along the transfer")
     seams: tuple[SeamSpec, ...] = spec((), doc="[[seams]]: process paths in the part's frame")
+    part_types: tuple[PartTypeSpec, ...] = spec((), doc="[[part_types]]: the mix of a "
+                                                "non-synchronous line (tags pick programs)")
     faults: FaultsSpec = spec(factory=FaultsSpec)
     source: str = spec("", doc="the file it was loaded from (set by the loader)")
 

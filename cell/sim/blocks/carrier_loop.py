@@ -109,6 +109,10 @@ class CarrierLoopIO(DeviceIO):
         self._count_max = [0] * len(self.stations)
         self.occupancy: list[list[list[float]]] = [[[0.0, 0]] for _ in self.stations]
         self.tags_written = 0
+        self._located = {st: False for st in self.stations}
+        self._part_sites = [int(m.site(f"{p}part{k}").id) for k in range(geo.carriers)]
+        # Every tag write: (time s, carrier, part type), for the plant's part accounting.
+        self.writes: list[tuple[float, int, str]] = []
         self._t_last = 0.0
 
     def signals(self) -> tuple[SignalDecl, ...]:
@@ -150,10 +154,11 @@ class CarrierLoopIO(DeviceIO):
             q = v[adr]
             image[p + ".gate_closed"] = q > -SWITCH_TOL_M
             image[p + ".gate_lowered"] = q < -GATE_STROKE_M + SWITCH_TOL_M
-        for p, adr in self._lift_pos:
+        for (p, adr), st in zip(self._lift_pos, self.stations):
             q = v[adr]
-            image[p + ".lift_up"] = q > LIFT_STROKE_M - LIFT_UP_TOL_M
+            image[p + ".lift_up"] = up = q > LIFT_STROKE_M - LIFT_UP_TOL_M
             image[p + ".lift_down"] = q < SWITCH_TOL_M
+            self._located[st] = up
         for p, adr, home, edge in self._unit_pos:
             q = v[adr]
             image[p + ".at_top"] = q > -SWITCH_TOL_M
@@ -162,10 +167,12 @@ class CarrierLoopIO(DeviceIO):
             image[p + ".edge"] = 0.0 <= v[edge] < UNIT_SEEN_M
         image[f"{self.name}.entry_occupied"] = 0.0 <= v[self._entry] < PLATE_SEEN_M
         image[f"{self.name}.landing_occupied"] = 0.0 <= v[self._landing] < PLATE_SEEN_M
-        for p, site in self._readers:
+        for (p, site), st in zip(self._readers, (*self.stations, "")):
             k = self._tag_in_range(site)
             image[p + ".carrier"] = k
             image[p + ".tag"] = self.tag_type[k] if k >= 0 else ""
+            if st:
+                image[st + ".part_in_position"] = self._located[st] and k >= 0
         self._measure(t, image)
 
     def _measure(self, t: float, image: SignalImage) -> None:
@@ -201,7 +208,7 @@ class CarrierLoopIO(DeviceIO):
                     wake = True
         write = bool(image[f"{n}.load.tag_write"])
         if write and not self._write_was:
-            self._write_tag(str(image[f"{n}.load.tag_value"]))
+            self._write_tag(t, str(image[f"{n}.load.tag_value"]))
         self._write_was = write
         if wake:   # a sleeping carrier is not driven by a belt or moved by a gate: wake them
             qvel = self.d.qvel
@@ -210,7 +217,9 @@ class CarrierLoopIO(DeviceIO):
                 vel[vel == 0.0] = -0.0
         self._t_last = t
 
-    def _write_tag(self, part_type: str) -> None:
+    def _write_tag(self, t: float, part_type: str) -> None:
+        """Write the tag of the carrier at the load station and put its part on (the part's box
+        and frame: the site `part<k>` at the box's centre)."""
         k = self._tag_in_range(self._readers[-1][1])
         if k < 0:
             return
@@ -218,6 +227,7 @@ class CarrierLoopIO(DeviceIO):
         self.tag_serial[k] = self._serials if part_type else -1
         self._serials += bool(part_type)
         self.tags_written += 1
+        self.writes.append((t, k, part_type))
         g = self._part_geoms[k]
         look = self.looks.get(part_type)
         if look is None:
@@ -226,7 +236,25 @@ class CarrierLoopIO(DeviceIO):
         half = np.asarray(look.size_m) / 2
         self.m.geom_size[g] = half
         self.m.geom_pos[g, 2] = G.PLATE_THICKNESS_M + half[2]
+        self.m.site_pos[self._part_sites[k], 2] = G.PLATE_THICKNESS_M + half[2]
         self.m.geom_rgba[g] = look.rgba
+
+    def part_geom(self, k: int) -> int:
+        """Geom id of carrier k's part box (visual)."""
+        return self._part_geoms[k]
+
+    def part_site(self, k: int) -> int:
+        """Site id of carrier k's part frame (the part box's centre)."""
+        return self._part_sites[k]
+
+    def carrier_at(self, station: str) -> int:
+        """The carrier located (lifted) at `station`, by its pose (-1 none)."""
+        i = self.stations.index(station)
+        xyz = self.carrier_xz()
+        near = (np.abs(xyz[:, 0] - self.geo.station_x_m[i]) < 0.01) & (
+            xyz[:, 2] > self.geo.height_m + G.LIFT_CLEAR_M / 2)
+        hits = np.flatnonzero(near)
+        return int(hits[0]) if len(hits) else -1
 
     def still(self) -> bool:
         ramps = (*self._gates.values(), *self._lifts.values(), *self._units.values())

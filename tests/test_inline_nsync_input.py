@@ -1,0 +1,111 @@
+"""The non-synchronous line's scenario keys and its controllers' tables.
+
+Bad keys are one line naming the file and the key, exit 2 (tests/cli_helpers); the carrier keys
+belong to kind = "non_synchronous" only. `workcell sequence` prints the load station's, the
+station stops', the elevators' and the stations' tables. A station's stop, driven on the signal
+image alone (no MuJoCo), holds a finished carrier while the next buffer's full sensor is blocked
+although the zone's carrier count leaves room, and lets it go once the beam clears.
+"""
+
+from __future__ import annotations
+
+import pytest
+from cli_helpers import check_edited_scenario
+
+from cell.cli import main
+from cell.io_decl_carriers import carrier_loop_signals
+from cell.scenario.loader import SCENARIOS_DIR
+from cell.signals import SignalImage
+from controllers.carrier_station import StationStopConfig, StationStopController
+
+NAME = "in_line_nonsync"
+PROGRAMS = 'programs = { A = "lid_round", B = "edge_bead" }'
+
+
+@pytest.mark.parametrize("edits, words", [
+    ((("carriers = 8", "carrier = 8"),), ("transfer.carrier", "unknown key")),
+    (((PROGRAMS, 'programs = { A = "lid_round", C = "edge_bead" }'),),
+     ("stations[0].programs.C", "part type")),
+    (((PROGRAMS, 'programs = { A = "lid_round", B = "no_such_seam" }'),),
+     ("stations[0].programs.B", "seams")),
+    ((("buffer_capacity = 3", "buffer_capacity = 6"),), ("stations", "buffer of 6")),
+    ((("carriers = 8", "carriers = 40"),), ("stations", "40 carriers do not fit")),
+    ((("size_m = [0.20, 0.16, 0.05]\nshare", "size_m = [0.30, 0.16, 0.05]\nshare"),),
+     ("part_types[0].size_m", "fits its carrier")),
+    ((("pitch_m = 0.24", "pitch_m = 0.10"),), ("transfer.pitch_m", "non_synchronous")),
+    ((("x_m = 2.6", "x_m = 1.2"),), ("stations[1].x_m", "line order")),
+])
+def test_bad_keys_are_one_line_naming_the_key(edits, words, tmp_path, capsys) -> None:  # type: ignore[no-untyped-def]
+    check_edited_scenario(NAME, edits, words, tmp_path, capsys)
+
+
+@pytest.mark.parametrize("edits, words", [
+    ((('kind = "intermittent"', 'kind = "intermittent"\ncarriers = 6'),),
+     ("transfer.carriers", "non_synchronous")),
+    ((('seam = "lid_round"', 'seam = "lid_round"\nprograms = { A = "lid_round" }'),),
+     ("stations[0].programs", "non_synchronous")),
+])
+def test_carrier_keys_belong_to_the_non_synchronous_kind(edits, words, tmp_path, capsys) -> None:  # type: ignore[no-untyped-def]
+    check_edited_scenario("in_line_intermittent", edits, words, tmp_path, capsys)
+
+
+def test_sequence_prints_the_carrier_tables(capsys) -> None:  # type: ignore[no-untyped-def]
+    assert main(["sequence", str(SCENARIOS_DIR / f"{NAME}.toml")]) == 0
+    out = capsys.readouterr().out
+    for table in ("carrier_load tf1.load", "carrier_station tf1.st1", "carrier_station tf1.st2",
+                  "carrier_unit tf1.unit_end", "carrier_unit tf1.unit_start", "station st1",
+                  "station st2"):
+        assert f"{table}: initial state" in out
+    assert "part type A: seam lid_round" in out and "part type B: seam edge_bead" in out
+    assert "downstream_room" in out and "lift_up" in out and "open_gate" in out
+
+
+def _stop_image() -> tuple[SignalImage, StationStopController]:
+    image = SignalImage()
+    for s in carrier_loop_signals("tf1", ("st1", "st2")):
+        image.declare(s.name, s.kind, s.initial, s.doc)
+    stop = StationStopController(StationStopConfig("tf1", "st1", "st2", 4, True,
+                                                   {"A": "seam_a"}, full_debounce_s=0.3))
+    stop.declare(image)
+    return image, stop
+
+
+def _scan(image: SignalImage, stop: StationStopController, t: float) -> None:
+    image.set_time(t)
+    stop.scan(t, image)
+
+
+def test_the_buffer_full_sensor_holds_the_release() -> None:
+    image, stop = _stop_image()
+    image["tf1.st1.tag"] = "A"
+    image["tf1.st1.arrival"] = True
+    image["tf1.st2.buffer_full"] = True               # a lug standing over st2's last place
+    _scan(image, stop, 0.0)
+    assert stop.state == "lifting" and image["tf1.st1.lift"] is True
+    image["tf1.st1.lift_up"], image["tf1.st1.lift_down"] = True, False
+    _scan(image, stop, 0.1)
+    assert stop.state == "working" and image["tf1.st1.program"] == "seam_a"
+    image["tf1.st1.work_done"] = True
+    for k in range(2, 60):
+        _scan(image, stop, 0.1 * k)
+    # no carrier in st2's zone by the count (room for 4), but its buffer-full sensor is blocked
+    assert image["tf1.st1.released"] - image["tf1.st2.released"] == 0
+    assert stop.state == "done" and stop.sm.waiting_for == "downstream_room"
+    assert image["tf1.st1.lift"] is True and image["tf1.st1.gate_open"] is False
+    image["tf1.st2.buffer_full"] = False
+    _scan(image, stop, 6.0)
+    assert stop.state == "lowering" and image["tf1.st1.lift"] is False
+    image["tf1.st1.lift_up"], image["tf1.st1.lift_down"] = False, True
+    _scan(image, stop, 6.1)
+    assert stop.state == "releasing" and image["tf1.st1.gate_open"] is True
+    assert image["tf1.st1.released"] == 1
+
+
+def test_a_passing_lug_is_not_a_full_buffer() -> None:
+    image, stop = _stop_image()
+    image["tf1.st1.arrival"] = True                   # an empty carrier: no program, let through
+    image["tf1.st2.buffer_full"] = True               # a lug passing st2's beam
+    _scan(image, stop, 0.0)
+    assert stop.state == "done" and stop.passed == 1
+    _scan(image, stop, 0.1)                           # blocked 0.1 s < 0.3 s: not full
+    assert stop.state == "releasing" and image["tf1.st1.gate_open"] is True
