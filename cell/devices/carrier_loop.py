@@ -27,7 +27,8 @@ from cell.devices import new_device_spec
 from cell.devices import carrier_geometry as G
 from cell.devices.carrier_geometry import LoopGeometry
 
-__all__ = ["build_carrier_loop", "GATE_STROKE_M", "LIFT_STROKE_M"]
+__all__ = ["build_carrier_loop", "build_default_carrier_loop", "DEFAULT_GEOMETRY", "GATE_STROKE_M",
+           "LIFT_STROKE_M"]
 
 GATE_STROKE_M = G.GATE_DOWN_TOP_BELOW_M - G.GATE_UP_TOP_BELOW_M
 LIFT_STROKE_M = G.LIFT_DOWN_TOP_BELOW_M + G.LIFT_CLEAR_M
@@ -63,6 +64,18 @@ BUMPER_HALF_X_M = 0.004
 
 _BOX = mujoco.mjtGeom.mjGEOM_BOX
 _SLIDE = mujoco.mjtJoint.mjJNT_SLIDE
+
+
+# The loop of models/carrier_loop/scene.xml: 4 m at 0.80 m, carriers 0.24 m at 0.20 m/s, the
+# load station at 0.90 m, two stations with buffers of 2, eight carriers.
+DEFAULT_GEOMETRY = LoopGeometry(length_m=4.0, height_m=0.8, pitch_m=0.24, speed_mps=0.2,
+                                load_x_m=0.9, station_names=("st1", "st2"),
+                                station_x_m=(1.9, 2.9), buffer_capacity=2, carriers=8)
+
+
+def build_default_carrier_loop() -> mujoco.MjSpec:
+    """The loop of `DEFAULT_GEOMETRY` (the device's scene)."""
+    return build_carrier_loop(DEFAULT_GEOMETRY)
 
 
 def build_carrier_loop(geo: LoopGeometry) -> mujoco.MjSpec:

@@ -1,6 +1,6 @@
 """The `scene.xml` of the devices built in code: the builder's default model on a floor, lit.
 
-The fence, the light curtain, the floor mat and the rail have one source, their MjSpec builder in
+The fence, the light curtain, the floor mat, the rail and the carrier loop have one source, their MjSpec builder in
 `cell/devices/` (the scenario sets their size, so an XML file could hold only one of them); their
 `models/<device>/scene.xml` is written from it, to look at the device alone (`mujoco-studio`,
 `python -m mujoco.viewer`). Rewrite them after changing a builder:
@@ -16,6 +16,7 @@ from pathlib import Path
 
 import mujoco
 
+from cell.devices.carrier_loop import build_default_carrier_loop
 from cell.devices.fence import build_fence
 from cell.devices.floor_mat import build_floor_mat
 from cell.devices.light_curtain import build_light_curtain
@@ -24,6 +25,7 @@ from cell.errors import ModelError
 from cell.paths import MODELS_DIR
 
 BUILT_IN_CODE: dict[str, Callable[[], mujoco.MjSpec]] = {
+    "carrier_loop": build_default_carrier_loop,
     "fence": build_fence,
     "floor_mat": build_floor_mat,
     "light_curtain": build_light_curtain,
