@@ -27,6 +27,7 @@ from cell.compose.cell import robot_limits
 from cell.compose.inline import (InlineCell, StationParts, TransferBuild, _home,
                                  _tool_orientation, _zones, seam_path)
 from cell.compose.robots import RobotGroup
+from cell.report.nsync_report import nsync_transfer_section
 from cell.devices import attach_device
 from cell.devices import carrier_geometry as G
 from cell.devices.carrier_loop import build_carrier_loop
@@ -65,6 +66,17 @@ def shares(scenario: Scenario) -> dict[str, float]:
     """The mix: each part type's share, normalised to 1."""
     total = sum(pt.share for pt in scenario.part_types)
     return {pt.name: pt.share / total for pt in scenario.part_types}
+
+
+def bottleneck_estimate(handling_s: float) -> Any:
+    """The line's analytic cycle from each station's mean time over the mix (s): Tc = the
+    bottleneck's (buffers decouple the stations: each works at its own pace, the slowest sets
+    the line's)."""
+    def analytic(times: dict[str, float]) -> tuple[float, dict[str, float]]:
+        breakdown = {f"{k}.mean_station_s": v for k, v in times.items()}
+        breakdown["handling_s"] = handling_s
+        return max(times.values()), breakdown
+    return analytic
 
 
 def _spec(scenario: Scenario, geo: G.LoopGeometry) -> mujoco.MjSpec:
@@ -147,13 +159,6 @@ class CarrierLineCell(InlineCell):
         return {st: sum(mix[t] * (v + h) for t, v in times.items())
                 for st, times in self.type_times_s().items()}
 
-    def analytic(self) -> tuple[float, dict[str, float]]:
-        """Tc = the bottleneck station's mean time over the mix (buffers decouple the stations:
-        each works at its own pace, the slowest sets the line's), s."""
-        times = self.station_times_s()
-        breakdown = {f"{k}.mean_station_s": v for k, v in times.items()}
-        breakdown["handling_s"] = handling_time_s(self.scenario)
-        return max(times.values()), breakdown
 
     def describe_programs(self) -> tuple[list[str], str]:
         """Each station robot's program per part type with the planned time of every move,
@@ -260,8 +265,9 @@ def build_nsync_cell(scenario: Scenario, recorder: Any = None) -> CarrierLineCel
                                 tcp_speed_mps=rs.tcp_speed_mps, tcp_accel_mps2=rs.tcp_accel_mps2,
                                 path_rate_hz=scenario.run.path_rate_hz, zones=own,
                                 programs=by_type, tag_signal=f"{tf.name}.{st.name}.tag")
-        gauge = CarrierSeamGaugeIO(st.name, m, plant.d, tcp_site=rm.tcp_site, nest=i,
-                                   tolerance_mm=st.tolerance_mm, parts=plant, log=log,
+        gauge = CarrierSeamGaugeIO(st.name, m, plant.d, tcp_site=rm.tcp_site,
+                                   locate=lambda k=i: plant.part_at(k),
+                                   tolerance_mm=st.tolerance_mm, parts=plant,
                                    seams=seams, program_signal=f"{tf.name}.{st.name}.program")
         work = {t: program_of(st, t) for t in mix if program_of(st, t)}
         stop = StationStopController(StationStopConfig(
@@ -280,7 +286,9 @@ def build_nsync_cell(scenario: Scenario, recorder: Any = None) -> CarrierLineCel
              UnitController(UnitConfig(tf.name, "start", "return", False, -1,
                                        f"{tf.name}.entry_occupied")))
     plant.blocks = [loop, *(s.gauge for s in stations)]
-    transfer = TransferBuild([loop], [load, *stops, *units], "", handling_time_s(scenario))
+    transfer = TransferBuild([loop], [load, *stops, *units], "", None, nsync_transfer_section,
+                             bottleneck_estimate(handling_time_s(scenario)),
+                             handling_time_s(scenario))
     controllers = Controllers([load, *stops, *units,
                                *(ZoneArbiter(cfg) for cfg, *_ in zones.values()),
                                *(s.controller for s in stations), *(s.robot for s in stations)])
@@ -294,7 +302,7 @@ def build_nsync_cell(scenario: Scenario, recorder: Any = None) -> CarrierLineCel
                      watch=_watch(m, robot_maps), recorder=recorder, skip_quiescent=False)
     programs = [_Program(st.robot.robot, {"home": st.robot.q_home}) for st in stations]
     return CarrierLineCell(scenario, cmap, plant, image, controllers, sim, stations, transfer,
-                           None, [cfg for cfg, *_ in zones.values()], events, programs,
+                           [cfg for cfg, *_ in zones.values()], events, programs,
                            stops=tuple(stops), load=load, units=units, loop=loop)
 
 

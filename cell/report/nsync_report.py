@@ -25,7 +25,8 @@ def _cycle_s(cell: Any) -> float | None:
 
 
 def nsync_transfer_section(cell: Any, stations: dict[str, Any]) -> dict[str, Any]:
-    """`transfer` of kind non_synchronous (see the module docstring)."""
+    """The figures of `transfer` of kind non_synchronous (see the module docstring; the report
+    adds `kind`)."""
     from cell.compose.inline_nsync import handling_time_s, shares
     sc, tf = cell.scenario, cell.scenario.transfer
     loop = cell.loop.report(float(cell.sim.t))
@@ -45,7 +46,6 @@ def nsync_transfer_section(cell: Any, stations: dict[str, Any]) -> dict[str, Any
             "parts_by_type": {k: len(v) for k, v in sorted(stop.work_s.items())},
             "work_by_type_s": {k: float(np.mean(v)) for k, v in sorted(stop.work_s.items())}}
     return {
-        "kind": "non_synchronous",
         "name": tf.name,
         "pitch_m": tf.pitch_m,
         "speed_mps": tf.speed_mps,

@@ -1,6 +1,7 @@
 """The seam gauge of a non-synchronous station: as `cell.sim.blocks.seam_gauge.SeamGaugeIO`, with
 the part frame of the part on the located carrier (its site `part<k>`, the part's centre, from
-MjData) and the seam of the program the carrier's tag selected (`<tf>.<st>.program`).
+MjData: `locate` gives the part and that site's id) and the seam of the program the carrier's
+tag selected (`<tf>.<st>.program`).
 """
 
 from __future__ import annotations
@@ -16,8 +17,8 @@ from cell.trajectory.seam_path import SeamPath
 
 
 class CarrierSeamGaugeIO(SeamGaugeIO):
-    """`seams` by name; `program_signal` the station's selected seam; `parts.part_at(i)` gives
-    the part on the carrier located at station i and the site id of its frame."""
+    """`seams` by name; `program_signal` the station's selected seam; `locate()` gives the part
+    on the carrier located at the station and the site id of its frame."""
 
     def __init__(self, name: str, m: mujoco.MjModel, d: mujoco.MjData, *,
                  seams: dict[str, SeamPath], program_signal: str, **kwargs: Any) -> None:
@@ -27,7 +28,7 @@ class CarrierSeamGaugeIO(SeamGaugeIO):
         self.program_signal = program_signal
 
     def read(self, t: float, image: SignalImage) -> None:
-        here = self.parts.part_at(self.nest)
+        here = self.locate()
         image[self._sig_rejected] = here is not None and here[0].state == SCRAPPED
         on = image[self._sig_on] is True
         if on and self._trace is None and here is not None:

@@ -4,14 +4,18 @@ While the station's `process_on` is set, every scan takes the robot's `tcp` site
 the pose of the part body at the station's nest from MjData and expresses the tcp in the part's
 frame, part_p_tcp = R_part^T (world_p_tcp - world_p_part); when the process goes off, the
 deviation of each sample from the seam (its distance to the nearest point of the path,
-cell.trajectory.seam_path) gives the part's RMS and maximum (mm). A maximum beyond the station's
-tolerance rejects the part (scrapped, reason `seam_deviation`). Input `<st>.part_rejected`: the
-part now resting at the nest carries a reject mark.
+cell.trajectory.seam_path) gives the part's RMS (mm). The maximum is taken both ways (the
+Hausdorff distance of bead and seam): the farthest sample from the seam, and the farthest seam
+point (every `SEAM_STEP_M`) from the tcp's trace (a polyline through the samples), so a tcp that
+stops short of the seam's end, or skips part of it, deviates by the stretch it left out. A
+maximum beyond the station's tolerance rejects the part (scrapped, reason `seam_deviation`). Input `<st>.part_rejected`: the
+part the station would work now carries a reject mark.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from collections.abc import Callable
 from typing import Any, Protocol
 
 import mujoco
@@ -25,13 +29,23 @@ from cell.sim.parts import SCRAPPED, Part
 from cell.trajectory.seam_path import SeamPath
 
 SEAM_DEVIATION = "seam_deviation"   # the scrap reason
+SEAM_STEP_M = 0.001                 # seam points checked for coverage this far apart, m
 
 
-class PartsAtNests(Protocol):
+def distance_to_polyline(points: np.ndarray, trace: np.ndarray) -> np.ndarray:
+    """Distance (m) of each point (m, 3) to the polyline through `trace` (n, 3)."""
+    if len(trace) == 1:
+        return np.linalg.norm(points - trace[0], axis=1)
+    a, b = trace[:-1], trace[1:]
+    ab = b - a
+    length2 = np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-18)
+    u = np.clip(np.einsum("mij,ij->mi", points[:, None, :] - a[None], ab) / length2, 0.0, 1.0)
+    foot = a[None] + u[..., None] * ab[None]
+    return np.min(np.linalg.norm(points[:, None, :] - foot, axis=2), axis=1)
+
+
+class PartRejection(Protocol):
     """The plant's part accounting, as the gauge needs it."""
-
-    def part_at(self, nest: int) -> tuple[Part, int] | None:
-        """The live part resting at nest `nest` and its MuJoCo body id, if any."""
 
     def reject(self, t: float, part: Part, reason: str, detail: str) -> None:
         """Scrap `part` with `reason` (it rides on to the unloader)."""
@@ -55,17 +69,18 @@ class _Trace:
 
 
 class SeamGaugeIO(DeviceIO):
-    """The gauge of station `name`: its robot's tcp site, its nest, seam and tolerance (mm)."""
+    """The gauge of station `name`: its robot's tcp site, where it finds the part it works
+    (`locate`: the live part and its MuJoCo body, e.g. the one resting at the station's nest),
+    the seam and the tolerance (mm)."""
 
     def __init__(self, name: str, m: mujoco.MjModel, d: mujoco.MjData, *, tcp_site: int,
-                 nest: int, seam: SeamPath, tolerance_mm: float, parts: PartsAtNests,
-                 log: Any) -> None:
+                 locate: Callable[[], tuple[Part, int] | None], seam: SeamPath,
+                 tolerance_mm: float, parts: PartRejection) -> None:
         self.name = name
         self.m, self.d = m, d
-        self.tcp_site, self.nest, self.seam = tcp_site, nest, seam
+        self.tcp_site, self.locate, self.seam = tcp_site, locate, seam
         self.tolerance_mm = tolerance_mm
         self.parts = parts
-        self.log = log
         self.results: list[SeamResult] = []
         self._trace: _Trace | None = None
         self._sig_on, self._sig_rejected = f"{name}.process_on", f"{name}.part_rejected"
@@ -75,7 +90,7 @@ class SeamGaugeIO(DeviceIO):
         return station_signals(self.name)
 
     def read(self, t: float, image: SignalImage) -> None:
-        here = self.parts.part_at(self.nest)
+        here = self.locate()
         image[self._sig_rejected] = here is not None and here[0].state == SCRAPPED
         on = image[self._sig_on] is True
         if on and self._trace is None and here is not None:
@@ -91,8 +106,11 @@ class SeamGaugeIO(DeviceIO):
         trace, self._trace = self._trace, None
         if not trace.points:
             return
-        dev_mm = self.seam.deviation(np.array(trace.points)) * 1000.0
-        rms, worst = float(np.sqrt(np.mean(dev_mm ** 2))), float(np.max(dev_mm))
+        points = np.array(trace.points)
+        dev_mm = self.seam.deviation(points) * 1000.0
+        uncovered_mm = distance_to_polyline(self.seam.samples(SEAM_STEP_M), points) * 1000.0
+        rms = float(np.sqrt(np.mean(dev_mm ** 2)))
+        worst = max(float(np.max(dev_mm)), float(np.max(uncovered_mm)))
         rejected = worst > self.tolerance_mm
         self.results.append(SeamResult(trace.part.id, rms, worst, len(trace.points), rejected))
         image[self._sig_rms] = rms
