@@ -117,3 +117,6 @@ def _print_line(con: Console, r: dict[str, Any]) -> None:
                   f"{_fmt(tf['index_time_s'], ' s')} (motion {_fmt(tf['index_time_analytic_s'], ' s')}),"
                   f" bottleneck {tf['bottleneck']}; cycle {_fmt(tf['cycle_s'], ' s')}, analytic "
                   f"Tc = max(station times) + index time = {_fmt(tf['analytic_cycle_s'], ' s')}")
+    elif tf.get("kind") == "non_synchronous":
+        from cell.report.nsync_report import nsync_summary
+        con.print(nsync_summary(tf))

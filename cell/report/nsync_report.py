@@ -65,3 +65,19 @@ def nsync_transfer_section(cell: Any, stations: dict[str, Any]) -> dict[str, Any
         "analytic_cycle_s": analytic,
         "analytic_throughput_per_h": 3600.0 / analytic if analytic > 0 else None,
     }
+
+
+def nsync_summary(tf: dict[str, Any]) -> str:
+    """The printed report's lines for the `transfer` of kind non_synchronous."""
+    def f(v: float | None, unit: str = " s") -> str:
+        return "-" if v is None else f"{v:.2f}{unit}"
+    bufs = ", ".join(f"{st} mean {b['mean']:.2f} max {b['max']}/{b['capacity']}"
+                     for st, b in tf["buffers"].items())
+    stations = ", ".join(f"{st} blocked {f(v['blocked_s'])} starved {f(v['starved_s'])}"
+                         for st, v in tf["stations"].items())
+    return (f"transfer {tf['name']} non_synchronous: {tf['carriers']} carriers, "
+            f"{tf['carrier_laps']} laps; buffers: {bufs}\n"
+            f"  {stations}\n"
+            f"  bottleneck {tf['bottleneck']}; cycle {f(tf['cycle_s'])} "
+            f"({f(tf['throughput_per_h'], ' parts/h')}), analytic Tc = the bottleneck's mean over "
+            f"the mix = {f(tf['analytic_cycle_s'])} (carrier exchange {f(tf['handling_time_s'])})")
