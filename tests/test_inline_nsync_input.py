@@ -109,3 +109,28 @@ def test_a_passing_lug_is_not_a_full_buffer() -> None:
     assert stop.state == "done" and stop.passed == 1
     _scan(image, stop, 0.1)                           # blocked 0.1 s < 0.3 s: not full
     assert stop.state == "releasing" and image["tf1.st1.gate_open"] is True
+
+
+WALL_CLOCK_KEYS = {"wall_time_s", "realtime_factor", "timing_s"}
+DURATION_S = 12.0
+
+
+def _run(seed: int) -> tuple[dict, list]:
+    from cell.runner import build_cell, run_cell, scenario_with
+    from cell.scenario import load
+    scenario = scenario_with(load(str(SCENARIOS_DIR / f"{NAME}.toml")), 0, DURATION_S, seed)
+    cell = build_cell(scenario)
+    report = run_cell(cell, 0, DURATION_S)
+    return ({k: v for k, v in report.items() if k not in WALL_CLOCK_KEYS},
+            list(cell.image.changes))
+
+
+def test_same_scenario_and_seed_give_the_same_run_another_seed_another_mix() -> None:
+    (ra, ca), (rb, cb), (rc, _) = _run(3), _run(3), _run(4)
+    for key in ra:
+        assert ra[key] == rb[key], key
+    assert ca == cb and len(ca) > 100
+    assert ra["parts_released"] >= 3
+    # the seed draws the part types written into the tags
+    tags = lambda r: [e["detail"] for e in r["events"] if e["kind"] == "part_loaded"]  # noqa: E731
+    assert tags(ra) != tags(rc)
