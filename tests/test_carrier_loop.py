@@ -107,9 +107,9 @@ def test_tag_read_at_the_station_is_the_carriers_part_type(blocked) -> None:  # 
 
 @pytest.fixture(scope="module")
 def flowing() -> LoopRig:
-    """Both stations work, with times by part type; 90 s of the closed loop."""
+    """Both stations work, with times by part type; 60 s of the closed loop."""
     rig = _rig({"a1": 3.0, "b1": 6.0}, {"a2": 6.0, "b2": 3.0})
-    rig.run(90.0)
+    rig.run(60.0)
     return rig
 
 

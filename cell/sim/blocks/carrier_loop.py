@@ -257,8 +257,8 @@ class CarrierLoopIO(DeviceIO):
         return int(hits[0]) if len(hits) else -1
 
     def still(self) -> bool:
-        ramps = (*self._gates.values(), *self._lifts.values(), *self._units.values())
-        return all(r.value == r.target for r in ramps)
+        """Never: the belts never stop, so a carrier always rides them or is pressed by them."""
+        return False
 
     def report(self, sim_time_s: float) -> dict[str, Any]:
         """Buffer occupancy per station: capacity, time-weighted mean, maximum, its changes."""
