@@ -34,7 +34,21 @@ DURATION_S = 20.0
     ((('kind = "arm6"', 'kind = "polar"'),), ("robots[0].kind", "arm6")),
     ((('kind = "intermittent"', 'kind = "shuttle"'),), ("transfer.kind", "intermittent")),
     ((("[transfer]", '[conveyor]\nname = "cv1"\n\n[transfer]'),), ("conveyor", "in_line")),
+    ((("[transfer]", '[[events]]\nt_s = 5.0\nkind = "estop"\n\n[transfer]'),),
+     ("events", "in_line")),
+    ((("[transfer]", '[arrivals]\nkind = "periodic"\n\n[transfer]'),), ("arrivals", "intermittent")),
+    ((("tcp_accel_mps2 = 2.0", 'tcp_accel_mps2 = 2.0\nmachines = ["mc1"]'),),
+     ("robots[0].machines", "station robot")),
     ((('layout = "in_line"', 'layout = "robot_centred"'),), ("transfer", "in_line")),
+    ((("size_m = [0.20, 0.16, 0.05]", "size_m = [0.20, 0.10, 0.05]"),), ("part.size_m", "wide")),
+    ((('shape = "box"', 'shape = "cylinder"'),
+      ("size_m = [0.20, 0.16, 0.05]", "size_m = [0.16, 0.05]")), ("part.shape", "box")),
+    ((("base_xyz = [-0.6, -0.60, 0.45]", "base_xyz = [-0.6, -0.05, 0.45]"),),
+     ("robots[0].base_xyz", "overlaps transfer tf1")),
+    ((("base_xyz = [0.6, -0.60, 0.45]", "base_xyz = [-0.4, -0.60, 0.45]"),),
+     ("robots[1].base_xyz", "overlaps robot r1")),
+    ((("base_xyz = [-0.6, -0.60, 0.45]", "base_xyz = [-0.6, -1.90, 0.45]"),),
+     ("stations[0].seam", "out of reach")),
 ])
 def test_a_bad_in_line_key_is_one_line_naming_it(edits, words, tmp_path, capsys):
     check_edited_scenario(BASE, edits, words, tmp_path, capsys)
@@ -53,6 +67,7 @@ def test_sequence_prints_the_transfer_line_and_station_tables_and_programs(capsy
     out = capsys.readouterr().out
     for title in ("intermittent transfer: initial state at_rest", "line: initial state loading",
                   "station st1: initial state waiting_part", "station st2: initial state",
+                  "station robot program: initial state home",
                   "robot r1 at station st1", "robot r2 at station st2",
                   "Tc = max(station times) + index time"):
         assert title in out
