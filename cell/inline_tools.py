@@ -44,6 +44,9 @@ def check_inline(scenario: Scenario) -> str:
              f"  PLC scan {scenario.run.scan_s * 1000:g} ms ({cell.sim.n_scan} steps), path rate "
              f"{scenario.run.path_rate_hz:g} Hz ({cell.sim.n_path} steps), "
              f"{len(cell.image.names())} signals"]
+    if hasattr(cell, "check_programs"):      # every part type's program (non_synchronous)
+        lines += cell.check_programs()
+        plans = []
     for st, phases in plans:
         seam = st.robot.program.seam
         lines.append(f"  station {st.spec.name} ({st.robot.name}): seam {st.spec.seam} "

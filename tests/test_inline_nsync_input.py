@@ -60,6 +60,15 @@ def test_sequence_prints_the_carrier_tables(capsys) -> None:  # type: ignore[no-
     assert "downstream_room" in out and "lift_up" in out and "open_gate" in out
 
 
+def test_check_plans_every_part_types_program(capsys) -> None:  # type: ignore[no-untyped-def]
+    assert main(["check", str(SCENARIOS_DIR / f"{NAME}.toml")]) == 0
+    out = capsys.readouterr().out
+    # lid_round: 2 x 0.130 + 0.090 m of lines and two quarter circles of r = 0.020 m: 413 mm
+    assert "station st1 (r1), part type A: seam lid_round 413 mm" in out
+    assert "station st2 (r2), part type A: seam edge_bead 160 mm" in out
+    assert "station st2 (r2), part type B: seam lid_round 413 mm" in out
+
+
 def _stop_image() -> tuple[SignalImage, StationStopController]:
     image = SignalImage()
     for s in carrier_loop_signals("tf1", ("st1", "st2")):

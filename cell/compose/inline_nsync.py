@@ -32,7 +32,7 @@ from cell.devices import attach_device
 from cell.devices import carrier_geometry as G
 from cell.devices.carrier_loop import build_carrier_loop
 from cell.devices.nozzle import build_nozzle
-from cell.errors import ModelError
+from cell.errors import CellError, ModelError, ScenarioError
 from cell.kinematics.robot_kinds import kind_robot
 from cell.scenario import Scenario
 from cell.scenario.nsync_check import geometry, program_of
@@ -159,6 +159,36 @@ class CarrierLineCell(InlineCell):
         return {st: sum(mix[t] * (v + h) for t, v in times.items())
                 for st, times in self.type_times_s().items()}
 
+
+    def check_programs(self) -> list[str]:
+        """`workcell check`'s line per station and part type: each program planned from home;
+        ScenarioError naming the station's program when it cannot be planned."""
+        out = []
+        for k, st in enumerate(self.stations):
+            robot = st.robot
+            for kind in shares(self.scenario):
+                if kind not in robot.programs:
+                    out.append(f"  station {st.spec.name} ({robot.name}), part type {kind}: "
+                               "no program (passes)")
+                    continue
+                seam_name = st.spec.programs.get(kind, st.spec.seam)
+                keep = (robot.program, robot.frame)
+                robot.select(kind)
+                try:
+                    robot.plan(0.0, robot.q_home)
+                except CellError as exc:
+                    key = f"programs.{kind}" if kind in st.spec.programs else "seam"
+                    raise ScenarioError(f"{self.scenario.source}: stations[{k}].{key}: "
+                                        f"{exc}") from None
+                finally:
+                    unreachable = robot.planned_unreachable
+                    seam = robot.program.seam
+                    robot.program, robot.frame = keep
+                out.append(f"  station {st.spec.name} ({robot.name}), part type {kind}: seam "
+                           f"{seam_name} {seam.length * 1000:.0f} mm at "
+                           f"{st.spec.process_speed_mps * 1000:g} mm/s, {unreachable} seam "
+                           "points out of reach")
+        return out
 
     def describe_programs(self) -> tuple[list[str], str]:
         """Each station robot's program per part type with the planned time of every move,
