@@ -140,3 +140,20 @@ def test_loop_model_steps_without_warnings() -> None:
     rig = LoopRig(GEO, [], [], LOOKS)
     mujoco.mj_step(rig.m, rig.d, nstep=500)
     assert all(w.number == 0 for w in rig.d.warning)
+
+
+@pytest.mark.parametrize("capacity", [0, 1])
+def test_a_small_buffer_never_holds_more_than_its_capacity(capacity: int) -> None:
+    """st1 slow for B, st2 slow for A: carriers back up before both; counted every scan."""
+    import dataclasses
+    geo = dataclasses.replace(GEO, buffer_capacity=capacity)
+    work = [TimedWork("tf1", "st1", {"a1": 1.0, "b1": 5.0}),
+            TimedWork("tf1", "st2", {"a2": 5.0, "b2": 1.0})]
+    rig = LoopRig(geo, loop_controllers(geo, PROGRAMS, MIX), work, LOOKS)
+    worst = [0, 0]
+
+    def each(r: LoopRig) -> None:
+        worst[:] = [max(a, b) for a, b in zip(worst, r.block.buffer_counts())]
+    rig.run(40.0, each)
+    assert worst[0] == capacity and worst[1] <= capacity
+    assert rig.image["tf1.st2.released"] >= 3

@@ -5,7 +5,8 @@ Inputs (`cell.io_decl_carriers`): the arrival beams see a carrier's stop lug nea
 (`LUG_SEEN_M`); limit switches from the servos' joint positions; a tag reader reads the carrier
 whose tag site is within `READ_RANGE_M` of its antenna (`tag`, `carrier`); `buffer_count` is the
 number of carriers whose centre lies in the forward lane between the upstream stop and the
-station's located carrier (from MuJoCo's body poses: a measurement, not a sensor a PLC has).
+station's located place, less the first of them (the station's own carrier, located or on its
+way); from MuJoCo's body poses: a measurement, not a sensor a PLC has.
 Outputs: gate, lift and elevator commands move each servo's setpoint at its rate (a gate over
 `GATE_TIME_S`, a lift over the scenario's lift time, an elevator at `UNIT_SPEED_MPS`); an
 elevator's `belt` sets its strands' surface velocity; a rising `load.tag_write` writes the tag.
@@ -37,6 +38,7 @@ PLATE_SEEN_M = 0.065
 UNIT_SEEN_M = 0.05            # elevator beams: plate 0.03, lug 0.01
 SWITCH_TOL_M = 0.002          # limit switches: within 2 mm of the end of the stroke
 LIFT_UP_TOL_M = 0.003         # the lift's up switch (the loaded servo sags ~1 mm)
+LEAVING_M = 0.005             # a carrier this far past its station's place has left the zone
 
 
 @dataclass(frozen=True)
@@ -119,9 +121,12 @@ class CarrierLoopIO(DeviceIO):
         return carrier_loop_signals(self.name, self.stations)
 
     def _buffer_zones(self) -> list[tuple[float, float]]:
-        """(lo, hi) of the carrier centres counted in each station's buffer (loop frame x)."""
+        """(lo, hi) of the carrier centres in each station's zone: from the stop before it to
+        the station's located place; a released carrier leaves the zone once it has moved
+        `LEAVING_M` on (loop frame x)."""
         faces = [s.face_x_m for s in self.geo.stops()]
-        return [(faces[i], faces[i + 1] - self.geo.pitch_m) for i in range(len(self.stations))]
+        return [(faces[i], faces[i + 1] - self.geo.pitch_m / 2 + LEAVING_M)
+                for i in range(len(self.stations))]
 
     # --- carriers in the loop frame ----------------------------------------------------------
     def carrier_xz(self) -> np.ndarray:
@@ -131,10 +136,11 @@ class CarrierLoopIO(DeviceIO):
         return (self.d.xpos[self._bodies] - o) @ r
 
     def buffer_counts(self) -> list[int]:
-        """Carriers in each station's buffer, from the carriers' poses."""
+        """Carriers in each station's buffer, from the carriers' poses: those in the station's
+        zone but its first (the station's own carrier, there or on its way)."""
         xyz = self.carrier_xz()
         fwd = xyz[:, 2] > self.geo.height_m - 0.1
-        return [int(np.count_nonzero(fwd & (xyz[:, 0] > lo) & (xyz[:, 0] < hi)))
+        return [max(0, int(np.count_nonzero(fwd & (xyz[:, 0] > lo) & (xyz[:, 0] < hi))) - 1)
                 for lo, hi in self._zones]
 
     def _tag_in_range(self, site: int) -> int:
