@@ -9,7 +9,8 @@ comparison's own columns under `compare` (`columns`), all taken from the report 
   layout with other devices lists them the same way) and each one's busy share;
 - waits at interlocks (their sum over the interlocks, and the longest), time lost to safety
   stops and slow-downs (`safety.time_lost_total_s`) and to faults (`faults.time_lost_s`);
-- parts scrapped and dropped, grasps missed and retried;
+- parts scrapped and dropped, grasps missed and retried; on a line, parts missed (passed a
+  station unserved) and rejected (seam out of tolerance);
 - the floor rectangle of the compiled model (cell.floor_area: the bounding rectangle of every
   geom fixed to the world, robot at home) and its area;
 - parts per robot-hour (steady throughput / robots) and per square metre of that floor
@@ -91,6 +92,8 @@ def columns(report: dict[str, Any], floor: tuple[float, float, float, float],
         "fault_lost_s": report["faults"]["time_lost_s"],
         "parts_scrapped": report["parts_scrapped"],
         "parts_dropped": report["faults"]["parts_dropped"],
+        "parts_missed": report["parts_missed"],
+        "parts_rejected": sum(st["parts_rejected"] for st in report.get("stations", {}).values()),
         "grasp_retries": report["faults"]["grasp_retries"],
         "floor_rect_m": list(floor),
         "floor_x_m": x_m,
@@ -164,6 +167,7 @@ TABLE_ROWS: tuple[tuple[str, Callable[[dict[str, Any]], str]], ...] = (
     ("safety losses, s", lambda c: _num(c["safety_lost_s"], 1)),
     ("fault losses, s", lambda c: _num(c["fault_lost_s"], 1)),
     ("scrapped / dropped", lambda c: f"{c['parts_scrapped']} / {c['parts_dropped']}"),
+    ("missed / rejected (line)", lambda c: f"{c['parts_missed']} / {c['parts_rejected']}"),
     ("missed grasps retried", lambda c: str(c["grasp_retries"])),
     ("floor, m", lambda c: f"{c['floor_x_m']:.2f} x {c['floor_y_m']:.2f}"),
     ("floor area, m2", lambda c: _num(c["floor_area_m2"])),
