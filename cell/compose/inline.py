@@ -222,6 +222,9 @@ def build_inline_cell(scenario: Scenario, recorder: Any = None) -> InlineCell:
     if scenario.transfer.kind == "continuous":   # tracking stations, not nests: its own composition
         from cell.compose.continuous import build_continuous_cell
         return build_continuous_cell(scenario, recorder)
+    if scenario.transfer.kind == "non_synchronous":    # carriers: cell.compose.inline_nsync
+        from cell.compose.inline_nsync import build_nsync_cell
+        return build_nsync_cell(scenario, recorder)
     builder = TRANSFERS.get(scenario.transfer.kind)
     if builder is None:
         raise ScenarioError(f"{source}: transfer.kind: '{scenario.transfer.kind}' is not built "

@@ -27,7 +27,7 @@ NOT_WITH_KIND = {"intermittent": ("arrivals",),
 # Keys of a [[robots]] table that belong to the machine-tending layouts.
 ROBOT_KEYS_NOT_IN_LINE = ("machines", "pallet", "rail", "approach_height_m", "motion")
 # The in-line cell's own tables.
-IN_LINE_ONLY = ("transfer", "stations", "seams")
+IN_LINE_ONLY = ("transfer", "stations", "seams", "part_types")
 # A station's x_m lies on a nest within this, m.
 NEST_TOL_M = 1e-6
 # Shortest segment of a seam, m; an arc's points farther than this from one line.
@@ -86,8 +86,13 @@ def with_inline(scenario: Any, data: dict[str, Any], file: str) -> Any:
         if r.kind != "arm6":
             raise ScenarioError(f"{file}: robots[{k}].kind: expected arm6 at an in-line station "
                                 f"(its seam is traced with Pieper's closed-form IK), got '{r.kind}'")
-    _check_transfer(scenario.transfer, file)
-    _check_stations(scenario, robots, file)
+    from cell.scenario.nsync_check import check_nsync, no_nsync_keys
+    if scenario.transfer.kind == "non_synchronous":   # carriers: stations anywhere, buffers
+        check_nsync(scenario, robots, file)
+    else:
+        no_nsync_keys(scenario, data, file)
+        _check_transfer(scenario.transfer, file)
+        _check_stations(scenario, robots, file)
     for k, seam in enumerate(scenario.seams):
         _check_seam(seam, f"seams[{k}]", file)
     if scenario.transfer.kind == "continuous":

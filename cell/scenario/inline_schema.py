@@ -50,6 +50,17 @@ class TransferSpec:
                                 "travel, m")
     rail_speed_mps: float = spec(1.0, lo=0.05, hi=3.0, doc="moving baseline: the carriage's "
                                  "highest speed, m/s")
+    # non_synchronous (power and free): carriers on an accumulating belt loop; `speed_mps` is the
+    # belt speed, `pitch_m` the carrier length (carriers queue at this pitch).
+    carriers: int = spec(8, lo=2, hi=200, doc="non_synchronous: carriers in the closed loop")
+    buffer_capacity: int = spec(2, lo=0, hi=50, doc="non_synchronous: carriers the buffer "
+                                "before each station holds")
+    lift_time_s: float = spec(0.4, lo=0.05, hi=10.0, doc="non_synchronous: lift-and-locate "
+                              "stroke time (up or down), s")
+    load_x_m: float = spec(0.6, lo=0.0, hi=30.0, doc="non_synchronous: the load / unload "
+                           "station along the transfer, m")
+    load_time_s: float = spec(1.0, lo=0.0, hi=600.0, doc="non_synchronous: unload the finished "
+                              "part and load the next, s")
 
 
 @dataclass(frozen=True)
@@ -87,3 +98,6 @@ class StationSpec:
                                      "is not started (maximum start distance), m")
     window_end_m: float = spec(0.3, lo=-5.0, hi=5.0, doc="continuous: the robot must have "
                                "left the part before it (end-of-work-area limit), m")
+    programs: dict[str, str] = spec(factory=dict, doc="non_synchronous: the seam each part type's tag "
+                                    "selects here ('' lets that type pass); types not listed "
+                                    "get `seam`")
