@@ -6,7 +6,8 @@ comparison's own columns under `compare` (`columns`), all taken from the report 
 
 - throughput (steady, parts per hour), cycle time (steady mean), first-part time, parts finished;
 - the robots and the machines (the devices of the timeline's `robot` and `machine` lanes, so a
-  layout with other devices lists them the same way) and each one's busy share;
+  layout with other devices lists them the same way) and each one's busy share (a robot
+  without a lane of its own, as a tracking station's, takes its station's: `utilization_lane`);
 - waits at interlocks (their sum over the interlocks, and the longest), time lost to safety
   stops and slow-downs (`safety.time_lost_total_s`) and to faults (`faults.time_lost_s`);
 - parts scrapped and dropped, grasps missed and retried; on a line, parts missed (passed a
@@ -69,6 +70,10 @@ def columns(report: dict[str, Any], floor: tuple[float, float, float, float],
     """The comparison's columns of one scenario's report and its floor rectangle
     (x_lo, y_lo, x_hi, y_hi), m."""
     robots, machines = devices(report, "robot"), devices(report, "machine")
+    lanes = {name: name for name in robots + machines}
+    if not robots:   # a line whose station's state table is its robot's (continuous tracking)
+        lanes.update({st["robot"]: name for name, st in report.get("stations", {}).items()})
+        robots = [r for r in lanes if r not in machines]
     waits = report["interlock_waits_s"]
     longest = max(waits, key=lambda k: (waits[k], k)) if waits else None
     x_m, y_m = floor[2] - floor[0], floor[3] - floor[1]
@@ -84,7 +89,8 @@ def columns(report: dict[str, Any], floor: tuple[float, float, float, float],
         "cycle_time_s": report["cycle_time_s"]["mean"],
         "analytic_cycle_time_s": report["analytic_cycle_time_s"],
         "first_part_s": report["first_part_s"],
-        "busy": {name: report["utilization"][name]["busy"] for name in robots + machines},
+        "busy": {name: report["utilization"][lane]["busy"] for name, lane in lanes.items()},
+        "utilization_lane": lanes,
         "interlock_waits_total_s": sum(waits.values()),
         "longest_wait": longest,
         "longest_wait_s": waits[longest] if longest is not None else 0.0,

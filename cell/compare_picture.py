@@ -78,7 +78,7 @@ def _utilization(ax: Any, entries: list[dict[str, Any]], names: list[str]) -> No
             x = k - BAR_WIDTH / 2 + (j + 0.5) * w
             bottom = 0.0
             for cat in ("busy", "blocked", "starved", "idle"):
-                share = 100 * e["utilization"][name][cat]
+                share = 100 * e["utilization"][c["utilization_lane"][name]][cat]
                 ax.bar(x, share, w * 0.9, bottom=bottom, color=CATEGORY_COLOURS[cat],
                        edgecolor="black", linewidth=0.3)
                 bottom += share

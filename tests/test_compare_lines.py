@@ -12,7 +12,8 @@ from cell.cli import main
 from cell.paths import scenario_path
 from cell.runner import run_scenario
 
-DURATION_S = 40.0   # the line's first parts reach both stations (index 2.6 s, stations 6.1 s)
+DURATION_S = 60.0   # the line's first parts reach both stations (index 2.6 s, stations 6.1 s); the
+                    # continuous line's first leaves at 40 s
 TIGHT_MM = 0.1      # below the nests' 0.5 mm registration clearance: the seam gauge rejects
 
 
@@ -29,14 +30,15 @@ def tight_line(tmp_path_factory: pytest.TempPathFactory) -> Path:
 @pytest.fixture(scope="module")
 def compared(tight_line: Path, tmp_path_factory: pytest.TempPathFactory) -> list[dict]:
     out = tmp_path_factory.mktemp("compare") / "compare.json"
-    rc = main(["compare", "robot_centred", str(tight_line), "--duration", str(DURATION_S),
+    rc = main(["compare", "robot_centred", str(tight_line), "in_line_continuous",
+               "--duration", str(DURATION_S),
                "--parts", "0", "--workers", "2", "--json", str(out), "--quiet"])
     assert rc == 0
     return json.loads(out.read_text())
 
 
 def test_line_columns_are_its_reports_figures(compared: list[dict], tight_line: Path) -> None:
-    cell, line = compared
+    cell, line, _ = compared
     single = json.loads(json.dumps(run_scenario(str(tight_line), parts=0,
                                                 duration_s=DURATION_S)))
     c = line["compare"]
@@ -57,3 +59,15 @@ def test_table_row_names_missed_and_rejected(tight_line: Path, capsys) -> None:
     assert rc == 0
     out = capsys.readouterr().out
     assert "missed / rejected" in out and "in_line" in out
+
+
+def test_a_tracking_robot_is_busy_as_its_station(compared: list[dict]) -> None:
+    """The continuous line's robots have no lanes of their own: each is listed with the busy
+    share of the station whose tracking table drives it."""
+    entry = compared[2]
+    c = entry["compare"]
+    assert c["robots"] == [st["robot"] for st in entry["stations"].values()] == ["r1", "r2"]
+    for name, st in entry["stations"].items():
+        assert c["busy"][st["robot"]] == pytest.approx(st["busy_share"])
+        assert c["busy"][st["robot"]] == entry["utilization"][name]["busy"]
+    assert c["parts_per_robot_hour"] == pytest.approx(entry["throughput_per_hour"] / 2)
