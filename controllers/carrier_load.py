@@ -43,6 +43,20 @@ LOAD_TABLE = Table(
 )
 
 
+class MixDraw:
+    """The part types of the mix in loading order, drawn with the run's seed by share (the same
+    seed and mix give the same sequence on every line that draws with it)."""
+
+    def __init__(self, part_types: tuple[tuple[str, float], ...], seed: int) -> None:
+        self._rng = random.Random(seed)
+        self._names = [n for n, _ in part_types]
+        self._weights = [w for _, w in part_types]
+
+    def next(self) -> str:
+        """The next part's type."""
+        return self._rng.choices(self._names, self._weights)[0]
+
+
 @dataclass(frozen=True)
 class LoadConfig:
     """The load station of loop `loop`: the mix (type, share), the seed, the first station."""
@@ -74,9 +88,8 @@ class LoadController(RunsTable):
                                                "gate_open", "gate_closed", "released", "state")}
         self.next_released = f"{q}.released"
         self.full = FullSensor(f"{q}.buffer_full", c.full_debounce_s)
-        self._rng = random.Random(c.seed)
+        self._draw = MixDraw(c.part_types, c.seed)
         self._names = [n for n, _ in c.part_types]
-        self._weights = [w for _, w in c.part_types]
         self.loaded_types: list[str] = []          # every part released, in order
         self.unloaded: dict[str, int] = {n: 0 for n in self._names}
         self._loading_since = 0.0
@@ -145,7 +158,7 @@ class LoadController(RunsTable):
     def _write(self, image: SignalImage) -> None:
         c = self.config
         more = c.parts == 0 or len(self.loaded_types) < c.parts
-        kind = self._rng.choices(self._names, self._weights)[0] if more else ""
+        kind = self._draw.next() if more else ""
         if kind:
             self.loaded_types.append(kind)
         image[self.sig["tag_value"]] = kind

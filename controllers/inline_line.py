@@ -13,6 +13,11 @@ States  loading -> waiting_stations -> indexing -> loading: after each index the
 Scanned after the stations (which scan after the transfer), the line sees a station's done in
 the scan it is reported and the stations see the transfer's in-position in the scan it is set:
 the cycle is the last station's working time plus the index time, with no scan lost between.
+With a mix of part types (`part_types`) the line tracks each nest's part type (the PLC's part
+tracking: a shift register moved with the parts): the loader's part gets the mix's next type
+(`controllers.carrier_load.MixDraw`, the run's seed), every index request shifts the types one
+nest on, and each station's `<tf>.<st>.tag` then holds the type of the part its nest will hold,
+before the transfer is in position and the station's robot starts (it picks its program by it).
 """
 
 from __future__ import annotations
@@ -20,6 +25,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from cell.signals import SignalImage
+from controllers.carrier_load import MixDraw
 from controllers.statemachine import Action, Condition, RunsTable, StateMachine
 from controllers.table import State, Table, Transition
 
@@ -50,6 +56,11 @@ class LineConfig:
     load_sensor: str
     unload_sensor: str
     name: str = "line"
+    # The mix (part type, share) and the run's seed; each station's nest; the nests in all.
+    part_types: tuple[tuple[str, float], ...] = ()
+    seed: int = 1
+    station_nests: tuple[int, ...] = ()
+    nests: int = 0
 
 
 class LineController(RunsTable):
@@ -69,6 +80,11 @@ class LineController(RunsTable):
         self.index_times_s: list[float] = []
         self._indexes_at_request = 0
         self._loaded = False
+        self.tag_sigs = (tuple(f"{tf}.{st}.tag" for st in config.stations)
+                         if config.part_types else ())
+        self._draw = MixDraw(config.part_types, config.seed) if config.part_types else None
+        self.nest_types: list[str] = [""] * config.nests     # part type at each nest ('' none)
+        self.loaded_types: list[str] = []                    # every load's type, in order
         s = self.sig
         conds = {
             "load_nest_full": Condition("load_nest_full", lambda img: img[s["load_nest"]] is True,
@@ -96,10 +112,12 @@ class LineController(RunsTable):
     def declare(self, image: SignalImage) -> None:
         """Declare the line controller's state signal."""
         image.declare(self.sig["state"], "INT", LINE_TABLE.initial, "line controller state")
+        for sig in self.tag_sigs:
+            image.declare(sig, "INT", "", "part type of the station's part (tracked; '' none)")
 
     def signals(self) -> tuple[str, ...]:
         """Every signal this controller reads or writes."""
-        return (*self.sig.values(), *self.done_sigs)
+        return (*self.sig.values(), *self.done_sigs, *self.tag_sigs)
 
     def scan(self, t: float, image: SignalImage) -> None:
         """One PLC scan (the first one starts the loader and unloader)."""
@@ -116,6 +134,10 @@ class LineController(RunsTable):
         image[self.sig["request"]] = True
         self._indexes_at_request = int(image[self.sig["indexes"]])
         self.cycle_starts_s.append(image.t)
+        if self._draw is not None:    # the parts move one nest on: so do their types
+            self.nest_types = ["", *self.nest_types[:-1]]
+            for sig, nest in zip(self.tag_sigs, self.config.station_nests):
+                image[sig] = self.nest_types[nest]
 
     def _end_index(self, image: SignalImage) -> None:
         image[self.sig["request"]] = False
@@ -124,3 +146,6 @@ class LineController(RunsTable):
     def _load_unload(self, image: SignalImage) -> None:
         image[self.sig["load"]] = True
         image[self.sig["unload"]] = True
+        if self._draw is not None and self.nest_types:
+            self.nest_types[0] = self._draw.next()
+            self.loaded_types.append(self.nest_types[0])

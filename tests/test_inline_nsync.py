@@ -144,3 +144,58 @@ def test_the_non_synchronous_line_beats_the_intermittent_on_the_same_mix(nsync, 
     work = r["transfer"]["stations"]
     assert work["st1"]["work_by_type_s"]["A"] == pytest.approx(t_lid, abs=0.15)
     assert work["st2"]["work_by_type_s"]["A"] == pytest.approx(t_bead, abs=0.15)
+
+
+# The intermittent line on the same mix (scenarios/in_line_intermittent_mix.toml): per index,
+# its cycle runs past the hand-worked figure from the planned program times by what the plan
+# leaves out: each of a program's five moves ends one path sample (4 ms) after its last point,
+# the two fine points (approach, home) settle within IN_POSITION_TOL_RAD (servo lag), and the
+# start and done handshakes take a scan each. Bounded here by SETTLE_MARGIN_S; against the
+# robots' own measured program times the cycle is the handshakes' two scans at most.
+SCAN_S = 0.010
+SETTLE_MARGIN_S = 0.10
+
+
+@pytest.fixture(scope="module")
+def intermittent_mix():  # type: ignore[no-untyped-def]
+    """The intermittent line on in_line_nonsync's mix and seed, PARTS parts, run whole."""
+    sc = load(str(SCENARIOS_DIR / "in_line_intermittent_mix.toml"))
+    cell = build_cell(sc)
+    report = run_cell(cell, PARTS, 400.0)
+    return cell, report
+
+
+def test_the_intermittent_line_runs_the_mix_and_each_index_waits_for_the_slower_part(
+        nsync, intermittent_mix) -> None:  # type: ignore[no-untyped-def]
+    ncell, _, _ = nsync
+    cell, r = intermittent_mix
+    assert r["parts_completed"] >= PARTS and r["parts_scrapped"] == 0
+    assert r["parts_released"] == (r["parts_completed"] + r["parts_in_process"]
+                                   + r["parts_waiting"] + r["parts_scrapped"] + r["parts_missed"])
+    assert schema_problems(r) == []
+    types = cell.line.loaded_types
+    assert types[:PARTS] == ncell.load.loaded_types[:PARTS]      # same seed, same sequence
+    for st in cell.stations:                  # each part's program by its type, every seam good
+        assert st.robot.runs_by_type == {t: types[:sum(st.robot.runs_by_type.values())].count(t)
+                                         for t in ("A", "B")}
+        assert all(not g.rejected and g.max_mm < 1.5 for g in st.gauge.results)
+    planned = cell.type_times_s()
+    c, idx = cell.line.cycle_starts_s, cell.line.index_times_s
+    p1, p2 = (s.robot.program_times_s for s in cell.stations)
+    assert len(c) > PARTS
+    for k in range(len(c) - 1):      # st1 (nest 1) works part k, st2 (nest 3) part k - 2
+        present = [("st1", k)] + ([("st2", k - 2)] if k >= 2 else [])
+        hand = max(planned[st][types[i]] for st, i in present) + idx[k]
+        assert 0.0 <= c[k + 1] - c[k] - hand <= SETTLE_MARGIN_S
+        measured = max([p1[k]] + ([p2[k - 2]] if k >= 2 else [])) + idx[k]
+        assert c[k + 1] - c[k] == pytest.approx(measured + SCAN_S, abs=SCAN_S + 1e-6)
+
+
+def test_the_non_synchronous_line_beats_the_simulated_intermittent_line_on_the_same_mix(
+        nsync, intermittent_mix) -> None:  # type: ignore[no-untyped-def]
+    _, r, _ = nsync
+    _, ri = intermittent_mix
+    assert r["transfer"]["cycle_s"] < ri["transfer"]["cycle_s"]
+    # the mix costs the intermittent line: the longer seam turns up at one station or the other
+    assert ri["transfer"]["cycle_s"] > max(ri["transfer"]["station_times_analytic_s"].values()) \
+        + ri["transfer"]["index_time_s"]

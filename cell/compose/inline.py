@@ -12,6 +12,7 @@ come within `ZONE_CLEARANCE_M` of each other along the line share a zone (contro
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -31,9 +32,11 @@ from cell.report.stations import intermittent_figures
 from cell.kinematics.robot_kinds import kind_robot
 from cell.scenario import Scenario
 from cell.scenario.inline_schema import SeamSpec, StationSpec
+from cell.scenario.nsync_check import program_of
 from cell.signals import SignalImage
 from cell.sim.blocks.base import DeviceIO
 from cell.sim.blocks.seam_gauge import SeamGaugeIO
+from cell.sim.blocks.seam_gauge_typed import TypedSeamGaugeIO
 from cell.sim.blocks.walking_beam import WalkingBeamIO, index_time_s
 from cell.sim.inline_plant import InlinePlant
 from cell.sim.loop import Simulation
@@ -42,6 +45,7 @@ from controllers.inline_line import LineConfig, LineController
 from controllers.inline_station import StationConfig, StationController
 from controllers.scan import Controllers
 from controllers.seam_robot import FixedPartFrame, PartFrame, SeamRobot, StationProgram
+from controllers.seam_robot_tagged import TaggedSeamRobot
 from controllers.transfer_intermittent import IntermittentTransfer, TransferConfig
 from controllers.zone import ZoneArbiter, ZoneConfig
 
@@ -83,7 +87,12 @@ def _intermittent(scenario: Scenario, cmap: InlineMap, nests: tuple[str, ...],
                          lift_speed_mps=tf.lift_speed_mps, nests=nests)
     index_s = index_time_s(tf.pitch_m, tf.lift_m, tf.speed_mps, tf.accel_mps2,
                            tf.lift_speed_mps)
-    line = LineController(LineConfig(tf.name, stations, nests[0], nests[-1]))
+    nest_of = {st.name: int(round(st.x_m / tf.pitch_m)) for st in scenario.stations}
+    mix = tuple((pt.name, pt.share) for pt in scenario.part_types)
+    line = LineController(LineConfig(tf.name, stations, nests[0], nests[-1], part_types=mix,
+                                     seed=scenario.run.seed,
+                                     station_nests=tuple(nest_of[s] for s in stations),
+                                     nests=len(nests)))
 
     def analytic(times: dict[str, float]) -> tuple[float, dict[str, float]]:
         breakdown = {f"{k}.station_s": v for k, v in times.items()}
@@ -267,14 +276,25 @@ def build_inline_cell(scenario: Scenario, recorder: Any = None) -> InlineCell:
         own = {name: (lo, hi) for name, (cfg, lo, hi, _) in zones.items() if rs.name in cfg.robots}
         zone_of[st.name] = tuple(own)
         vmax, amax, _ = robot_limits(scenario, rs)
-        robot = SeamRobot(rs.name, dh, vmax, amax, home_of[rs.name], program, frame,
-                          tcp_speed_mps=rs.tcp_speed_mps, tcp_accel_mps2=rs.tcp_accel_mps2,
-                          path_rate_hz=scenario.run.path_rate_hz, zones=own)
-        try:   # every station's program planned once: its approach within reach
-            robot.plan(0.0, robot.q_home)
-        except CellError as exc:
-            key = f"stations[{[s.name for s in scenario.stations].index(st.name)}].seam"
-            raise ScenarioError(f"{source}: {key}: {exc}") from None
+        kw = dict(tcp_speed_mps=rs.tcp_speed_mps, tcp_accel_mps2=rs.tcp_accel_mps2,
+                  path_rate_hz=scenario.run.path_rate_hz, zones=own)
+        if scenario.part_types:   # a mix: the program of the type the line tracks at the nest
+            by_type = {pt.name: (dataclasses.replace(program, seam=seam_path(
+                seams[program_of(st, pt.name)])), frame) for pt in scenario.part_types}
+            robot = TaggedSeamRobot(rs.name, dh, vmax, amax, home_of[rs.name], program, frame,
+                                    programs=by_type, tag_signal=f"{tf.name}.{st.name}.tag", **kw)
+        else:
+            robot = SeamRobot(rs.name, dh, vmax, amax, home_of[rs.name], program, frame, **kw)
+        for kind in getattr(robot, "programs", {None: None}):
+            try:   # every station's program (each type's) planned once: its approach in reach
+                if kind is not None:
+                    robot.select(kind)
+                robot.plan(0.0, robot.q_home)
+            except CellError as exc:
+                k = [s.name for s in scenario.stations].index(st.name)
+                key = f"programs.{kind}" if kind in st.programs else "seam"
+                raise ScenarioError(f"{source}: stations[{k}].{key}: {exc}") from None
+        robot.program, robot.frame = program, frame
         made.append((st, robot, frame, nest))
         programs.append(_Program(dh, {"home": home_of[rs.name]}))
     n_nests = len(cmap.nests)
@@ -284,9 +304,17 @@ def build_inline_cell(scenario: Scenario, recorder: Any = None) -> InlineCell:
     stations: list[StationParts] = []
     for st, robot, frame, nest in made:
         rm = maps[robot.name]
-        gauge = SeamGaugeIO(st.name, m, plant.d, tcp_site=rm.tcp_site,
-                            locate=lambda k=nest: plant.part_at(k), seam=robot.program.seam,
-                            tolerance_mm=st.tolerance_mm, parts=plant)
+        if scenario.part_types:
+            gauge = TypedSeamGaugeIO(st.name, m, plant.d, tcp_site=rm.tcp_site,
+                                     locate=lambda k=nest: plant.part_at(k),
+                                     seams_by_type={t: pr.seam for t, (pr, _) in
+                                                    robot.programs.items()},
+                                     tag_signal=f"{tf.name}.{st.name}.tag",
+                                     tolerance_mm=st.tolerance_mm, parts=plant)
+        else:
+            gauge = SeamGaugeIO(st.name, m, plant.d, tcp_site=rm.tcp_site,
+                                locate=lambda k=nest: plant.part_at(k), seam=robot.program.seam,
+                                tolerance_mm=st.tolerance_mm, parts=plant)
         ctrl = StationController(StationConfig(st.name, robot.name, transfer.ready,
                                                zone_of[st.name]))
         stations.append(StationParts(st, nest, robot, ctrl, gauge, frame))
@@ -305,8 +333,12 @@ def build_inline_cell(scenario: Scenario, recorder: Any = None) -> InlineCell:
     sim = Simulation(plant, image, servo, [controllers], scan_s=scenario.run.scan_s,
                      path_rate_hz=scenario.run.path_rate_hz, source=source,
                      watch=_watch(cmap), recorder=recorder, skip_quiescent=False)
-    return InlineCell(scenario, cmap, plant, image, controllers, sim, stations, transfer,
-                      [cfg for cfg, *_ in zones.values()], events, programs)
+    kind = InlineCell
+    if scenario.part_types:   # a mix of part types: cell.compose.inline_mix
+        from cell.compose.inline_mix import MixInlineCell
+        kind = MixInlineCell
+    return kind(scenario, cmap, plant, image, controllers, sim, stations, transfer,
+                [cfg for cfg, *_ in zones.values()], events, programs)
 
 
 def _watch(cmap: InlineMap) -> tuple[np.ndarray, dict[int, str]]:

@@ -86,11 +86,13 @@ def with_inline(scenario: Any, data: dict[str, Any], file: str) -> Any:
         if r.kind != "arm6":
             raise ScenarioError(f"{file}: robots[{k}].kind: expected arm6 at an in-line station "
                                 f"(its seam is traced with Pieper's closed-form IK), got '{r.kind}'")
-    from cell.scenario.nsync_check import check_nsync, no_nsync_keys
+    from cell.scenario.nsync_check import MIX_KINDS, check_mix, check_nsync, no_nsync_keys
     if scenario.transfer.kind == "non_synchronous":   # carriers: stations anywhere, buffers
         check_nsync(scenario, robots, file)
     else:
         no_nsync_keys(scenario, data, file)
+        if scenario.transfer.kind in MIX_KINDS:
+            check_mix(scenario, file)
         _check_transfer(scenario.transfer, file)
         _check_stations(scenario, robots, file)
     for k, seam in enumerate(scenario.seams):

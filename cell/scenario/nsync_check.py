@@ -19,15 +19,21 @@ from cell.errors import ScenarioError
 NSYNC_TRANSFER_KEYS = ("carriers", "buffer_capacity", "lift_time_s", "load_x_m", "load_time_s")
 PITCH_RANGE_M = (0.16, 0.60)
 SPEED_RANGE_MPS = (0.05, 0.5)    # accumulating pallet conveyors: 0.1-0.4 m/s
+# Other transfer kinds that run a mix of part types (`[[part_types]]`, station `programs`): the
+# walking beam's line controller tracks each nest's part type from the load nest on.
+MIX_KINDS = ("intermittent",)
 
 
 def no_nsync_keys(scenario: Any, data: dict[str, Any], file: str) -> None:
-    """Another transfer kind has no carriers, part types or programs by tag."""
+    """Another transfer kind has no carriers, and no part types or programs by type unless it
+    runs a mix (`MIX_KINDS`)."""
     kind = scenario.transfer.kind
     for key in NSYNC_TRANSFER_KEYS:
         if key in data.get("transfer", {}):
             raise ScenarioError(f"{file}: transfer.{key}: belongs to kind = \"non_synchronous\"; "
                                 f"expected no {key} with kind = \"{kind}\"")
+    if kind in MIX_KINDS:   # a mix of part types, tracked nest by nest
+        return
     if "part_types" in data:
         raise ScenarioError(f"{file}: part_types: belongs to kind = \"non_synchronous\" (tags on "
                             f"carriers); expected none with kind = \"{kind}\"")
@@ -117,3 +123,33 @@ def _check_stations(scenario: Any, robots: tuple[Any, ...], types: dict[str, int
     if idle:
         raise ScenarioError(f"{file}: robots: robot '{idle[0]}' works at no station; expected "
                             "it as one station's robot")
+
+
+def check_mix(scenario: Any, file: str) -> None:
+    """The part types and programs of a line of `MIX_KINDS` (its parts are the `[part]` box: a
+    type's size_m is that box)."""
+    types = scenario.part_types
+    names: dict[str, int] = {}
+    for k, pt in enumerate(types):
+        if pt.name in names or not pt.name:
+            raise ScenarioError(f"{file}: part_types[{k}].name: expected a name of its own, got "
+                                f"'{pt.name}'")
+        names[pt.name] = k
+        if tuple(pt.size_m) != tuple(scenario.part.size_m):
+            raise ScenarioError(f"{file}: part_types[{k}].size_m: the nests hold the [part] box; "
+                                f"expected {list(scenario.part.size_m)}, got {list(pt.size_m)}")
+    if types and sum(pt.share for pt in types) <= 0.0:
+        raise ScenarioError(f"{file}: part_types[0].share: expected shares that add up to more "
+                            "than 0")
+    seams = {s.name for s in scenario.seams}
+    for k, st in enumerate(scenario.stations):
+        if st.programs and not types:
+            raise ScenarioError(f"{file}: stations[{k}].programs: expected [[part_types]] "
+                                "tables (the mix) the programs name")
+        for part_type, seam in st.programs.items():
+            if part_type not in names:
+                raise ScenarioError(f"{file}: stations[{k}].programs.{part_type}: expected a "
+                                    f"part type of [[part_types]] ({', '.join(names)})")
+            if seam not in seams:
+                raise ScenarioError(f"{file}: stations[{k}].programs.{part_type}: expected one "
+                                    f"of the seams ({', '.join(sorted(seams))}), got '{seam}'")
