@@ -31,8 +31,9 @@ from cell.scenario.schema import RunSpec
 
 # Figures of each point's report kept in the sweep's table and JSON (the report's own keys).
 FIGURES = ("parts_released", "parts_completed", "parts_in_process", "parts_waiting",
-           "parts_scrapped", "cycle_time_s", "analytic_cycle_time_s", "throughput_per_hour",
-           "first_part_s", "lead_time_s", "sim_time_s", "wall_time_s", "realtime_factor")
+           "parts_scrapped", "parts_missed", "cycle_time_s", "analytic_cycle_time_s",
+           "throughput_per_hour", "first_part_s", "lead_time_s", "sim_time_s", "wall_time_s",
+           "realtime_factor")
 
 
 @dataclasses.dataclass(frozen=True)

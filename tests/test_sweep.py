@@ -111,8 +111,8 @@ def test_each_point_is_the_file_with_the_value_written_in(machining_sweep: dict,
     report = run_scenario(str(f), parts=PARTS)
     row = machining_sweep["points"][1]
     assert row["set"] == {"machine.machining_time_s": 8.0} and row["seed"] == 1
-    for key in ("parts_released", "parts_completed", "parts_waiting", "cycle_time_s",
-                "analytic_cycle_time_s", "first_part_s", "sim_time_s"):
+    for key in ("parts_released", "parts_completed", "parts_waiting", "parts_missed",
+                "cycle_time_s", "analytic_cycle_time_s", "first_part_s", "sim_time_s"):
         assert row[key] == report[key], key
     assert row["utilization"] == report["utilization"]
 
@@ -127,7 +127,8 @@ def test_machining_time_adds_to_the_cycle(machining_sweep: dict) -> None:
     assert short["throughput_per_hour"] > long_["throughput_per_hour"]
     for row in (short, long_):   # every released part accounted for
         assert row["parts_released"] == (row["parts_completed"] + row["parts_in_process"]
-                                         + row["parts_waiting"] + row["parts_scrapped"])
+                                         + row["parts_waiting"] + row["parts_scrapped"]
+                                         + row["parts_missed"])
 
 
 def test_same_results_with_one_worker_or_two(machining_sweep: dict) -> None:
@@ -176,3 +177,15 @@ def test_a_point_out_of_reach_names_itself(capsys) -> None:
     assert err.count("\n") == 1 and "Traceback" not in err
     assert "sweep point 1 (conveyor.pick_xyz=[1.9, 0, 0], seed 1)" in err
     assert "conveyor.pick_xyz" in err and "out of reach" in err
+
+
+def test_an_in_line_point_counts_its_missed_parts_beside_the_others() -> None:
+    # the in-line report's parts_missed (parts that passed a station unserved) in the row too
+    path = str(SCENARIOS_DIR / "in_line_intermittent.toml")
+    row = sweep.run_point(path, sweep.Point(0, (), 1), 2, 120.0)
+    report = run_scenario(path, parts=2, duration_s=120.0)
+    for key in ("parts_released", "parts_completed", "parts_in_process", "parts_missed"):
+        assert row[key] == report[key], key
+    assert row["parts_released"] == (row["parts_completed"] + row["parts_in_process"]
+                                     + row["parts_waiting"] + row["parts_scrapped"]
+                                     + row["parts_missed"])
