@@ -42,11 +42,30 @@ def test_bad_keys_are_one_line_naming_the_key(edits, words, tmp_path, capsys) ->
 @pytest.mark.parametrize("edits, words", [
     ((('kind = "intermittent"', 'kind = "intermittent"\ncarriers = 6'),),
      ("transfer.carriers", "non_synchronous")),
-    ((('seam = "lid_round"', 'seam = "lid_round"\nprograms = { A = "lid_round" }'),),
-     ("stations[0].programs", "non_synchronous")),
 ])
 def test_carrier_keys_belong_to_the_non_synchronous_kind(edits, words, tmp_path, capsys) -> None:  # type: ignore[no-untyped-def]
     check_edited_scenario("in_line_intermittent", edits, words, tmp_path, capsys)
+
+
+@pytest.mark.parametrize("name, edits, words", [
+    # the intermittent line runs a mix too: programs name its part types, its nests the [part] box
+    ("in_line_intermittent",
+     (('seam = "lid_round"', 'seam = "lid_round"\nprograms = { A = "lid_round" }'),),
+     ("stations[0].programs", "[[part_types]]")),
+    ("in_line_intermittent_mix", (('programs = { A = "lid_round", B = "edge_bead" }',
+                                   'programs = { A = "lid_round", C = "edge_bead" }'),),
+     ("stations[0].programs.C", "part type")),
+    ("in_line_intermittent_mix", (('programs = { A = "edge_bead", B = "lid_round" }',
+                                   'programs = { A = "edge_bead", B = "no_such_seam" }'),),
+     ("stations[1].programs.B", "seams")),
+    ("in_line_intermittent_mix", (("size_m = [0.20, 0.16, 0.05]\nshare",
+                                   "size_m = [0.20, 0.16, 0.08]\nshare"),),
+     ("part_types[0].size_m", "[part] box")),
+    ("in_line_continuous", (('seam = "lid_round"', 'seam = "lid_round"\nprograms = { A = "x" }'),),
+     ("stations[0].programs", "non_synchronous")),
+])
+def test_the_mix_keys_of_the_intermittent_line(name, edits, words, tmp_path, capsys) -> None:  # type: ignore[no-untyped-def]
+    check_edited_scenario(name, edits, words, tmp_path, capsys)
 
 
 def test_sequence_prints_the_carrier_tables(capsys) -> None:  # type: ignore[no-untyped-def]
