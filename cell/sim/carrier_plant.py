@@ -16,61 +16,26 @@ from typing import Any, Callable
 import mujoco
 import numpy as np
 
-from cell.build.assemble import FINISHED_RGBA, SCRAP_RGBA
-from cell.sim.blocks.base import DeviceIO, SensorFrame
+from cell.build.assemble import FINISHED_RGBA
 from cell.sim.blocks.carrier_loop import CarrierLoopIO
-from cell.sim.parts import FINISHED, IN_PROCESS, SCRAPPED, Ledger, Part
+from cell.sim.inline_plant import LinePlant
+from cell.sim.parts import FINISHED, IN_PROCESS, Part
 
 
-class CarrierPlant:
+class CarrierPlant(LinePlant):
     """MuJoCo side of the line; `robot_qpos` / `robot_act` index every robot's joints."""
 
     def __init__(self, m: mujoco.MjModel, log: Callable[..., None], home_q: np.ndarray,
                  robot_qpos: np.ndarray, robot_act: np.ndarray, carriers: int) -> None:
-        self.m = m
-        self.d = mujoco.MjData(m)
-        self.log = log
-        self.home_q = np.asarray(home_q, dtype=float)
-        self._qadr, self._act = robot_qpos, robot_act
-        self.ledger = Ledger(carriers)
-        self.frame = SensorFrame()
-        self.blocks: list[DeviceIO] = []
+        super().__init__(m, log, home_q, robot_qpos, robot_act, carriers)
         self.loop: CarrierLoopIO | None = None
         self._writes_seen = 0
         self.finish_x_m = 0.0          # a carrier past this (loop frame) has left the last station
         self.reset()
 
-    def reset(self) -> None:
-        """Robots at home, carriers where the model puts them."""
-        mujoco.mj_resetData(self.m, self.d)
-        self.d.qpos[self._qadr] = self.home_q
-        self.d.ctrl[self._act] = self.home_q
-        mujoco.mj_forward(self.m, self.d)
-
-    def declare(self, image: Any) -> None:
-        """Every block's signals."""
-        for block in self.blocks:
-            block.declare(image)
-
-    def robot_q(self) -> np.ndarray:
-        """Measured joints of every robot, one after the other (rad)."""
-        return self.d.qpos[self._qadr]
-
-    def set_robot_setpoint(self, q_sp: np.ndarray) -> None:
-        """Servo setpoints of every robot's joints."""
-        self.d.ctrl[self._act] = q_sp
-
-    def read_inputs(self, image: Any) -> None:
-        """Sample every sensor into the input image, block by block."""
-        self.frame.values = self.d.sensordata.tolist()
-        t = image.t
-        for block in self.blocks:
-            block.read(t, image)
-
-    def apply_outputs(self, t: float, image: Any, scan_s: float) -> None:
-        """Apply the output image to the blocks' actuators."""
-        for block in self.blocks:
-            block.write(t, image, scan_s)
+    def _part_geom(self, body: int) -> int | None:
+        """The part geom on carrier `body` (none before the loop block is fitted)."""
+        return None if self.loop is None else self.loop.part_geom(body)
 
     # ------------------------------------------------------------------ parts
     def update_parts(self, t: float, image: Any, scan_s: float) -> None:
@@ -119,11 +84,3 @@ class CarrierPlant:
         k = loop.carrier_at(loop.stations[station_index])
         part = self.ledger.by_body.get(k) if k >= 0 else None
         return None if part is None else (part, loop.part_site(k))
-
-    def reject(self, t: float, part: Part, reason: str, detail: str) -> None:
-        """Scrap `part` with `reason`; it rides on, marked, to the load station."""
-        part.state = SCRAPPED
-        part.scrap_reason = reason
-        if self.loop is not None:
-            self.m.geom_rgba[self.loop.part_geom(part.body)] = SCRAP_RGBA
-        self.log(t, "WARN", "part_scrapped", f"part {part.id}: {detail}")

@@ -14,6 +14,7 @@ height. Every released part is on the line (in process), finished or scrapped wi
 
 from __future__ import annotations
 
+from abc import ABC, abstractmethod
 from typing import Any, Callable
 
 import mujoco
@@ -31,48 +32,37 @@ FELL_OFF = "fell_off_line"     # the scrap reason of a part that left the transf
 FLOOR_Z_M = 0.10           # a part whose centre is below this has fallen to the floor
 
 
-class InlinePlant:
-    """MuJoCo side of the in-line cell; see the module docstring."""
+class LinePlant(ABC):
+    """What every in-line plant shares: MjData, the robots' joints, the blocks' scan, scrap marks.
 
-    def __init__(self, cmap: InlineMap, scenario: Scenario, log: Callable[..., None],
-                 home_q: np.ndarray) -> None:
-        self.cmap = cmap
-        self.m = cmap.model
-        self.d = mujoco.MjData(self.m)
-        self.sc = scenario
+    A subclass sets its own state, then calls `reset`; it names the geom of a part's body
+    (`_part_geom`)."""
+
+    def __init__(self, m: mujoco.MjModel, log: Callable[..., None], home_q: np.ndarray,
+                 robot_qpos: np.ndarray, robot_act: np.ndarray, pool: int) -> None:
+        self.m = m
+        self.d = mujoco.MjData(m)
         self.log = log
         self.home_q = np.asarray(home_q, dtype=float)
-        self.ledger = Ledger(len(cmap.part_bodies))
+        self._qadr, self._act = robot_qpos, robot_act
+        self.ledger = Ledger(pool)
         self.frame = SensorFrame()
         self.blocks: list[DeviceIO] = []
-        tf = scenario.transfer
-        self._tf = tf
-        self._transfer_T_world = np.linalg.inv(world_T_transfer(scenario))
-        self._rest_z = cmap.nests[0][2, 3]
-        self._half_z = float(scenario.part.size_m[2]) / 2
-        self._n_nests = len(cmap.nests)
-        self._load_prev = self._unload_prev = False
-        self._at_cache: tuple[float, dict[int, tuple[Part, int]]] | None = None
-        self._qadr = cmap.robot_qpos
-        self._act = cmap.robot_act
-        self.reset()
 
     def reset(self) -> None:
-        """Robots at home, beam down and back, every part in the store."""
-        m, d, c = self.m, self.d, self.cmap
-        mujoco.mj_resetData(m, d)
-        d.qpos[self._qadr] = self.home_q
-        d.ctrl[self._act] = self.home_q
-        for i in range(len(c.part_bodies)):
-            self._park(i)
-        mujoco.mj_forward(m, d)
+        """Robots at home, every part where `_home_parts` puts it."""
+        mujoco.mj_resetData(self.m, self.d)
+        self.d.qpos[self._qadr] = self.home_q
+        self.d.ctrl[self._act] = self.home_q
+        self._home_parts()
+        mujoco.mj_forward(self.m, self.d)
 
-    def _park(self, i: int) -> None:
-        adr, dof = self.cmap.part_qpos[i], self.cmap.part_dof[i]
-        self.d.qpos[adr:adr + 3] = park_position(i, self._half_z)
-        self.d.qpos[adr + 3:adr + 7] = (1, 0, 0, 0)
-        self.d.qvel[dof:dof + 6] = 0.0
-        self.m.geom_rgba[self.cmap.part_geoms[i]] = RAW_RGBA
+    def _home_parts(self) -> None:
+        """Parts where the model puts them (a subclass with a part store parks them there)."""
+
+    @abstractmethod
+    def _part_geom(self, body: int) -> int | None:
+        """The geom of the part on body slot `body`, or None when there is none to colour."""
 
     def declare(self, image: Any) -> None:
         """Every block's signals."""
@@ -91,7 +81,6 @@ class InlinePlant:
     def read_inputs(self, image: Any) -> None:
         """Sample every sensor into the input image, block by block."""
         self.frame.values = self.d.sensordata.tolist()
-        self._at_cache = None
         t = image.t
         for block in self.blocks:
             block.read(t, image)
@@ -100,6 +89,94 @@ class InlinePlant:
         """Apply the output image to the blocks' actuators."""
         for block in self.blocks:
             block.write(t, image, scan_s)
+
+    def _colour(self, body: int, rgba: Any) -> None:
+        geom = self._part_geom(body)
+        if geom is not None:
+            self.m.geom_rgba[geom] = rgba
+
+    def reject(self, t: float, part: Part, reason: str, detail: str) -> None:
+        """Scrap `part` with `reason`; it rides on, marked, to the unloader."""
+        part.state = SCRAPPED
+        part.scrap_reason = reason
+        self._colour(part.body, SCRAP_RGBA)
+        self.log(t, "WARN", "part_scrapped", f"part {part.id}: {detail}")
+
+
+class StoredPartPlant(LinePlant):
+    """A line plant whose parts wait in a store off the line (`park_position`) until loaded."""
+
+    def __init__(self, cmap: Any, scenario: Scenario, log: Callable[..., None],
+                 home_q: np.ndarray) -> None:
+        super().__init__(cmap.model, log, home_q, cmap.robot_qpos, cmap.robot_act,
+                         len(cmap.part_bodies))
+        self.cmap = cmap
+        self.sc = scenario
+        self._tf = scenario.transfer
+        self._half_z = float(scenario.part.size_m[2]) / 2
+
+    def _home_parts(self) -> None:
+        for i in range(len(self.cmap.part_bodies)):
+            self._park(i)
+
+    def _part_geom(self, body: int) -> int | None:
+        return self.cmap.part_geoms[body]
+
+    def _park(self, i: int) -> None:
+        adr, dof = self.cmap.part_qpos[i], self.cmap.part_dof[i]
+        self.d.qpos[adr:adr + 3] = park_position(i, self._half_z)
+        self.d.qpos[adr + 3:adr + 7] = (1, 0, 0, 0)
+        self.d.qvel[dof:dof + 6] = 0.0
+        self.m.geom_rgba[self.cmap.part_geoms[i]] = RAW_RGBA
+
+    def _release(self, t: float) -> Part | None:
+        """The next part out of the store, in process on the line (None: the pool is empty)."""
+        part = self.ledger.release(t)
+        if part is None:
+            self.log(t, "WARN", "loader", "part pool exhausted: no part loaded")
+            return None
+        part.state, part.where = IN_PROCESS, "line"
+        return part
+
+    def _place(self, part: Part, xyz: np.ndarray, quat: np.ndarray) -> None:
+        """Put `part`'s free body at `xyz` with orientation `quat`, at rest."""
+        adr, dof = self.cmap.part_qpos[part.body], self.cmap.part_dof[part.body]
+        self.d.qpos[adr:adr + 3] = xyz
+        self.d.qpos[adr + 3:adr + 7] = quat
+        self.d.qvel[dof:dof + 6] = 0.0
+
+    def _finish(self, t: float, part: Part) -> None:
+        """`part` completed: finished, coloured, logged."""
+        part.state = FINISHED
+        part.completed_s = t
+        self._colour(part.body, FINISHED_RGBA)
+        self.log(t, "INFO", "part_completed", f"part {part.id} off the line")
+
+    def _take_out(self, part: Part) -> None:
+        """`part` off the line, back in the store, out of the ledger."""
+        part.where = "out"
+        self._park(part.body)
+        self.ledger.retire(part)
+        mujoco.mj_kinematics(self.m, self.d)
+
+
+class InlinePlant(StoredPartPlant):
+    """MuJoCo side of the in-line cell; see the module docstring."""
+
+    def __init__(self, cmap: InlineMap, scenario: Scenario, log: Callable[..., None],
+                 home_q: np.ndarray) -> None:
+        super().__init__(cmap, scenario, log, home_q)
+        self._transfer_T_world = np.linalg.inv(world_T_transfer(scenario))
+        self._rest_z = cmap.nests[0][2, 3]
+        self._n_nests = len(cmap.nests)
+        self._load_prev = self._unload_prev = False
+        self._at_cache: tuple[float, dict[int, tuple[Part, int]]] | None = None
+        self.reset()
+
+    def read_inputs(self, image: Any) -> None:
+        """Sample every sensor into the input image, block by block."""
+        self._at_cache = None
+        super().read_inputs(image)
 
     def update_parts(self, t: float, image: Any, scan_s: float) -> None:
         """The loader and the unloader on the rising edges of their commands; a part fallen
@@ -141,30 +218,17 @@ class InlinePlant:
         """The live part resting at nest `nest` and its body id, if any."""
         return self.parts_at_nests().get(nest)
 
-    def reject(self, t: float, part: Part, reason: str, detail: str) -> None:
-        """Scrap `part` with `reason`; it rides on, marked, to the unloader."""
-        part.state = SCRAPPED
-        part.scrap_reason = reason
-        self.m.geom_rgba[self.cmap.part_geoms[part.body]] = SCRAP_RGBA
-        self.log(t, "WARN", "part_scrapped", f"part {part.id}: {detail}")
-
     def _load(self, t: float) -> None:
         if self.part_at(0) is not None:
             return
-        part = self.ledger.release(t)
+        part = self._release(t)
         if part is None:
-            self.log(t, "WARN", "loader", "part pool exhausted: no part loaded")
             return
-        part.state, part.where = IN_PROCESS, "line"
-        c, d = self.cmap, self.d
-        adr, dof = c.part_qpos[part.body], c.part_dof[part.body]
-        T = c.nests[0]
-        d.qpos[adr:adr + 3] = T[:3, 3]
+        T = self.cmap.nests[0]
         quat = np.zeros(4)
         mujoco.mju_mat2Quat(quat, T[:3, :3].reshape(-1))
-        d.qpos[adr + 3:adr + 7] = quat
-        d.qvel[dof:dof + 6] = 0.0
-        mujoco.mj_kinematics(self.m, d)
+        self._place(part, T[:3, 3], quat)
+        mujoco.mj_kinematics(self.m, self.d)
         self._at_cache = None
         self.log(t, "INFO", "part_loaded", f"part {part.id} on the load nest")
 
@@ -174,14 +238,8 @@ class InlinePlant:
             return
         part, _ = here
         if part.state != SCRAPPED:
-            part.state = FINISHED
-            part.completed_s = t
-            self.m.geom_rgba[self.cmap.part_geoms[part.body]] = FINISHED_RGBA
-            self.log(t, "INFO", "part_completed", f"part {part.id} off the line")
+            self._finish(t, part)
         else:
             self.log(t, "INFO", "part_unloaded", f"part {part.id} (scrap) off the line")
-        part.where = "out"
-        self._park(part.body)
-        self.ledger.retire(part)
-        mujoco.mj_kinematics(self.m, self.d)
+        self._take_out(part)
         self._at_cache = None
