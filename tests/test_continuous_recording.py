@@ -4,47 +4,33 @@ the parts, the rails' carriages, and the carriage's recorded pose is MuJoCo's.""
 
 from __future__ import annotations
 
-import mujoco
 import numpy as np
 import pytest
 
-from cell.recording.paths import body_entity, signal_entity, tcp_entity
-from cell.recording.readback import read_recording
-from cell.recording.session import attach_recorder, finish_recording, make_recorder
-from cell.runner import build_cell, run_cell, scenario_with
-from cell.scenario import load
+from cell.recording.paths import body_entity, tcp_entity
+from line_helpers import missing_bodies, missing_signals, record_line
 
 DURATION_S = 9.0     # the first part latched, r1 riding with it on its seam
 
 
 @pytest.fixture(scope="module")
 def recorded(tmp_path_factory):
-    scenario = scenario_with(load("in_line_continuous_moving"), 0, DURATION_S, None)
-    path = tmp_path_factory.mktemp("rrd") / "line.rrd"
-    recorder = make_recorder(scenario, path)
-    cell = build_cell(scenario, recorder=recorder)
-    attach_recorder(cell, recorder)
-    report = run_cell(cell, 0, DURATION_S)
-    finish_recording(cell, recorder, report, path)
-    return cell, read_recording(path)
+    return record_line("in_line_continuous_moving", DURATION_S, tmp_path_factory.mktemp("rrd"))
 
 
 def test_every_signal_is_recorded(recorded):
     cell, rec = recorded
     assert {"tf1.encoder", "tf1.sync_latches", "st1.track_state", "st1.in_sync"} \
         <= set(cell.image.names())
-    missing = [n for n in cell.image.names() if signal_entity(n) not in rec.entities]
-    assert missing == []
+    assert missing_signals(cell, rec) == []
 
 
 def test_every_robot_part_and_carriage_is_recorded(recorded):
     cell, rec = recorded
-    m = cell.cmap.model
     for r in ("r1", "r2"):
         assert tcp_entity(r, "path") in rec.entities
     bodies = [int(b) for b in cell.cmap.part_bodies] + [r.carriage_body for r in cell.cmap.rails]
-    for b in bodies:
-        assert body_entity(m, b) in rec.entities, mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, b)
+    assert missing_bodies(cell, rec, bodies) == []
 
 
 def test_the_recorded_carriage_rides_where_mujoco_has_it(recorded):
