@@ -17,13 +17,12 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from cell.build.assemble import (RAW_RGBA, _add_pedestal_robot, device_spec, park_position,
-                                 part_half_extents)
+from cell.build.assemble import _add_pedestal_robot, device_spec
 from cell.build.cellmap import RobotMap, _id, _sensor_adr, _subtree
 from cell.build.frames import yaw_quat
-from cell.build.inline_model import world_T_transfer
+from cell.build.inline_model import (LineRobots, add_nozzle, add_part_pool, line_spec, part_ids,
+                                     world_T_transfer)
 from cell.devices import attach_device
-from cell.devices.nozzle import build_nozzle
 from cell.devices.rail import build_rail
 from cell.devices.tracking_belt import build_tracking_belt
 from cell.errors import ModelError
@@ -54,18 +53,8 @@ def rail_start_xy(scenario: Scenario, base_xyz: tuple[float, ...]) -> np.ndarray
 
 def build_continuous_spec(scenario: Scenario) -> mujoco.MjSpec:
     """The whole continuous in-line cell as an MjSpec (not yet compiled)."""
-    run, tf = scenario.run, scenario.transfer
-    spec = mujoco.MjSpec()
-    spec.modelname = scenario.name
-    spec.option.timestep = run.physics_dt_s
-    spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
-    spec.visual.global_.offwidth = 640
-    spec.visual.global_.offheight = 480
-    world = spec.worldbody
-    world.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 0.05],
-                   rgba=[0.55, 0.57, 0.6, 1])
-    world.add_light(name="sun", pos=[0, 0, 4], dir=[0, 0, -1],
-                    type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL)
+    tf = scenario.transfer
+    spec = line_spec(scenario)
     belt = build_tracking_belt(tf.length_m, tf.height_m, float(scenario.part.size_m[1]),
                                tf.speed_mps, tf.sync_sensor_m)
     attach_device(spec, belt, f"{tf.name}/", pos=(*tf.start_xy, 0.0),
@@ -83,20 +72,8 @@ def build_continuous_spec(scenario: Scenario) -> mujoco.MjSpec:
                           quat=tuple(yaw_quat(np.radians(robot.base_yaw_deg - tf.yaw_deg))))
         else:
             _add_pedestal_robot(spec, robot, base)
-        flange = spec.site(f"{robot.name}/flange")
-        if flange is None:
-            raise ModelError(f"models/{robot.model}: the robot has no 'flange' site")
-        spec.attach(build_nozzle(), prefix=f"{robot.name}/t/", site=flange)
-    half = part_half_extents(scenario)
-    part = scenario.part
-    for i in range(part_pool(scenario)):
-        body = world.add_body(name=f"part{i}", pos=park_position(i, half[2]).tolist())
-        body.add_freejoint(name=f"part{i}")
-        geom = body.add_geom(name=f"part{i}", type=mujoco.mjtGeom.mjGEOM_BOX, size=half.tolist())
-        geom.mass = part.mass_kg
-        geom.friction = [part.friction, 0.005, 0.0001]
-        geom.rgba = RAW_RGBA
-        geom.condim = 4
+        add_nozzle(spec, robot)
+    add_part_pool(spec, scenario, part_pool(scenario))
     return spec
 
 
@@ -122,7 +99,7 @@ class RobotRail:
 
 
 @dataclass
-class ContinuousMap:
+class ContinuousMap(LineRobots):
     """Every id of the compiled continuous line by name; `robots` in scenario order (a robot
     on a rail has the rail's joint first)."""
     model: mujoco.MjModel
@@ -136,14 +113,6 @@ class ContinuousMap:
     world_T_transfer: np.ndarray
     nests: tuple = ()               # none: parts are not registered at nests on a belt
     machines: tuple = ()            # none: what the recorder looks for in a cell with machines
-
-    @property
-    def robot_qpos(self) -> np.ndarray:
-        return np.concatenate([r.qpos for r in self.robots])
-
-    @property
-    def robot_act(self) -> np.ndarray:
-        return np.concatenate([r.act for r in self.robots])
 
     def working_points(self) -> np.ndarray:
         """World points the 3D view opens on: the robots' bases and the belt's two ends."""
@@ -199,12 +168,7 @@ def compile_continuous(scenario: Scenario) -> ContinuousMap:
                                    _id(model, A, q + "track"), _sensor_adr(model, q + "track_pos"),
                                    _sensor_adr(model, q + "track_vel"),
                                    _id(model, B, q + "carriage"), (float(lo), float(hi))))
-    pool = part_pool(scenario)
-    bodies = np.array([_id(model, B, f"part{i}") for i in range(pool)])
-    joints = [_id(model, J, f"part{i}") for i in range(pool)]
     robots = [_robot(model, r.name, rail_name(r.name) if moving else "") for r in scenario.robots]
     return ContinuousMap(model=model, robots=robots, transfer=belt, rails=rails,
-                         part_bodies=bodies, part_qpos=model.jnt_qposadr[joints].copy(),
-                         part_dof=model.jnt_dofadr[joints].copy(),
-                         part_geoms=np.array([_id(model, G, f"part{i}") for i in range(pool)]),
-                         world_T_transfer=world_T_transfer(scenario))
+                         world_T_transfer=world_T_transfer(scenario),
+                         **part_ids(model, part_pool(scenario)))

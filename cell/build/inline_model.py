@@ -85,44 +85,86 @@ def check_inline_layout(scenario: Scenario) -> None:
         placed.append((f"robot {rb.name}'s pedestal", mine))
 
 
-def build_inline_spec(scenario: Scenario) -> mujoco.MjSpec:
-    """The whole in-line cell as an MjSpec (not yet compiled)."""
-    check_inline_layout(scenario)
-    run, tf = scenario.run, scenario.transfer
+def line_spec(scenario: Scenario) -> mujoco.MjSpec:
+    """An empty in-line cell: options, the floor and the light (every transfer kind's start)."""
     spec = mujoco.MjSpec()
     spec.modelname = scenario.name
-    spec.option.timestep = run.physics_dt_s
+    spec.option.timestep = scenario.run.physics_dt_s
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     spec.visual.global_.offwidth = 640
     spec.visual.global_.offheight = 480
-    world = spec.worldbody
-    world.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 0.05],
-                   rgba=[0.55, 0.57, 0.6, 1])
-    world.add_light(name="sun", pos=[0, 0, 4], dir=[0, 0, -1],
-                    type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL)
-    add_transfer, _ = transfer_model(scenario)
-    add_transfer(spec, scenario)
+    spec.worldbody.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 0.05],
+                            rgba=[0.55, 0.57, 0.6, 1])
+    spec.worldbody.add_light(name="sun", pos=[0, 0, 4], dir=[0, 0, -1],
+                             type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL)
+    return spec
+
+
+def add_nozzle(spec: mujoco.MjSpec, robot: Any) -> None:
+    """The sealing nozzle (`<robot>/t/`) on a robot's flange; ModelError without a flange."""
+    flange = spec.site(f"{robot.name}/flange")
+    if flange is None:
+        raise ModelError(f"models/{robot.model}: the robot has no 'flange' site")
+    spec.attach(build_nozzle(), prefix=f"{robot.name}/t/", site=flange)
+
+
+def add_pedestal_robots(spec: mujoco.MjSpec, scenario: Scenario) -> None:
+    """Each robot on its pedestal at its `base_xyz`, a nozzle on its flange."""
     for robot in scenario.robots:
         _add_pedestal_robot(spec, robot, np.array(robot.base_xyz, dtype=float))
-        flange = spec.site(f"{robot.name}/flange")
-        if flange is None:
-            raise ModelError(f"models/{robot.model}: the robot has no 'flange' site")
-        spec.attach(build_nozzle(), prefix=f"{robot.name}/t/", site=flange)
+        add_nozzle(spec, robot)
+
+
+def add_part_pool(spec: mujoco.MjSpec, scenario: Scenario, pool: int) -> None:
+    """`pool` free box parts `part<i>` parked in the store, raw."""
     half = part_half_extents(scenario)
     part = scenario.part
-    for i in range(part_pool(scenario)):
-        body = world.add_body(name=f"part{i}", pos=park_position(i, half[2]).tolist())
+    for i in range(pool):
+        body = spec.worldbody.add_body(name=f"part{i}", pos=park_position(i, half[2]).tolist())
         body.add_freejoint(name=f"part{i}")
         geom = body.add_geom(name=f"part{i}", type=mujoco.mjtGeom.mjGEOM_BOX, size=half.tolist())
         geom.mass = part.mass_kg
         geom.friction = [part.friction, 0.005, 0.0001]
         geom.rgba = RAW_RGBA
         geom.condim = 4
+
+
+def part_ids(model: mujoco.MjModel, pool: int) -> dict[str, np.ndarray]:
+    """The pool's `part_bodies`, `part_qpos`, `part_dof` and `part_geoms`, by part index."""
+    J, B, G = mujoco.mjtObj.mjOBJ_JOINT, mujoco.mjtObj.mjOBJ_BODY, mujoco.mjtObj.mjOBJ_GEOM
+    joints = [_id(model, J, f"part{i}") for i in range(pool)]
+    return {"part_bodies": np.array([_id(model, B, f"part{i}") for i in range(pool)]),
+            "part_qpos": model.jnt_qposadr[joints].copy(),
+            "part_dof": model.jnt_dofadr[joints].copy(),
+            "part_geoms": np.array([_id(model, G, f"part{i}") for i in range(pool)])}
+
+
+class LineRobots:
+    """The robots' joints of a line's map, one robot after the other (`robots`: RobotMap)."""
+    robots: list[Any]
+
+    @property
+    def robot_qpos(self) -> np.ndarray:
+        return np.concatenate([r.qpos for r in self.robots])
+
+    @property
+    def robot_act(self) -> np.ndarray:
+        return np.concatenate([r.act for r in self.robots])
+
+
+def build_inline_spec(scenario: Scenario) -> mujoco.MjSpec:
+    """The whole in-line cell as an MjSpec (not yet compiled)."""
+    check_inline_layout(scenario)
+    spec = line_spec(scenario)
+    add_transfer, _ = transfer_model(scenario)
+    add_transfer(spec, scenario)
+    add_pedestal_robots(spec, scenario)
+    add_part_pool(spec, scenario, part_pool(scenario))
     return spec
 
 
 @dataclass
-class InlineMap:
+class InlineMap(LineRobots):
     """Every id of the compiled in-line cell by name; `robots` in scenario order."""
     model: mujoco.MjModel
     robots: list[RobotMap]
@@ -133,14 +175,6 @@ class InlineMap:
     part_geoms: np.ndarray
     nests: list[np.ndarray]         # world_T_part at each nest
     machines: tuple = ()            # none: what the recorder looks for in a cell with machines
-
-    @property
-    def robot_qpos(self) -> np.ndarray:
-        return np.concatenate([r.qpos for r in self.robots])
-
-    @property
-    def robot_act(self) -> np.ndarray:
-        return np.concatenate([r.act for r in self.robots])
 
     def working_points(self) -> np.ndarray:
         """World points the 3D view opens on: the robots' bases and every nest."""
@@ -171,15 +205,8 @@ def compile_inline(scenario: Scenario) -> InlineMap:
     except ValueError as exc:
         raise ModelError(f"{scenario.source or scenario.name}: the in-line cell's model does "
                          f"not compile: {exc}") from None
-    J, B, G = mujoco.mjtObj.mjOBJ_JOINT, mujoco.mjtObj.mjOBJ_BODY, mujoco.mjtObj.mjOBJ_GEOM
     _, transfer_map = transfer_model(scenario)
     transfer = transfer_map(model, scenario)
-    pool = part_pool(scenario)
-    bodies = np.array([_id(model, B, f"part{i}") for i in range(pool)])
-    joints = [_id(model, J, f"part{i}") for i in range(pool)]
     return InlineMap(model=model, robots=[_robot(model, r.name) for r in scenario.robots],
-                     transfer=transfer, part_bodies=bodies,
-                     part_qpos=model.jnt_qposadr[joints].copy(),
-                     part_dof=model.jnt_dofadr[joints].copy(),
-                     part_geoms=np.array([_id(model, G, f"part{i}") for i in range(pool)]),
-                     nests=nest_poses(scenario))
+                     transfer=transfer, nests=nest_poses(scenario),
+                     **part_ids(model, part_pool(scenario)))

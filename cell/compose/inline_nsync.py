@@ -18,10 +18,10 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from cell.build.assemble import _add_pedestal_robot
 from cell.build.cellmap import site_pose
 from cell.build.frames import yaw_quat
-from cell.build.inline_model import _robot, world_T_transfer
+from cell.build.inline_model import (LineRobots, _robot, add_pedestal_robots, line_spec,
+                                     world_T_transfer)
 from cell.build.program import robot_base
 from cell.compose.cell import robot_limits
 from cell.compose.inline import (InlineCell, StationParts, TransferBuild, _home,
@@ -31,7 +31,6 @@ from cell.report.nsync_report import nsync_transfer_section
 from cell.devices import attach_device
 from cell.devices import carrier_geometry as G
 from cell.devices.carrier_loop import build_carrier_loop
-from cell.devices.nozzle import build_nozzle
 from cell.errors import CellError, ModelError, ScenarioError
 from cell.kinematics.robot_kinds import kind_robot
 from cell.scenario import Scenario
@@ -80,30 +79,16 @@ def bottleneck_estimate(handling_s: float) -> Any:
 
 
 def _spec(scenario: Scenario, geo: G.LoopGeometry) -> mujoco.MjSpec:
-    run, tf = scenario.run, scenario.transfer
-    spec = mujoco.MjSpec()
-    spec.modelname = scenario.name
-    spec.option.timestep = run.physics_dt_s
-    spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
-    spec.visual.global_.offwidth = 640
-    spec.visual.global_.offheight = 480
-    spec.worldbody.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 0.05],
-                            rgba=[0.55, 0.57, 0.6, 1])
-    spec.worldbody.add_light(name="sun", pos=[0, 0, 4], dir=[0, 0, -1],
-                             type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL)
+    tf = scenario.transfer
+    spec = line_spec(scenario)
     attach_device(spec, build_carrier_loop(geo), f"{tf.name}/", pos=(*tf.start_xy, 0.0),
                   quat=tuple(yaw_quat(np.radians(tf.yaw_deg))))
-    for robot in scenario.robots:
-        _add_pedestal_robot(spec, robot, np.array(robot.base_xyz, dtype=float))
-        flange = spec.site(f"{robot.name}/flange")
-        if flange is None:
-            raise ModelError(f"models/{robot.model}: the robot has no 'flange' site")
-        spec.attach(build_nozzle(), prefix=f"{robot.name}/t/", site=flange)
+    add_pedestal_robots(spec, scenario)
     return spec
 
 
 @dataclass
-class CarrierLineMap:
+class CarrierLineMap(LineRobots):
     """Ids of the compiled line the plant, the recorder and the reports look up."""
     model: mujoco.MjModel
     robots: list[Any]
@@ -111,14 +96,6 @@ class CarrierLineMap:
     station_poses: list[np.ndarray]  # world_T_part of a located carrier's part (nominal type)
     nests: list[np.ndarray]
     machines: tuple = ()
-
-    @property
-    def robot_qpos(self) -> np.ndarray:
-        return np.concatenate([r.qpos for r in self.robots])
-
-    @property
-    def robot_act(self) -> np.ndarray:
-        return np.concatenate([r.act for r in self.robots])
 
     def working_points(self) -> np.ndarray:
         """World points the 3D view opens on: the robots' bases and the stations."""
