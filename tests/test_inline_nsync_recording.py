@@ -9,30 +9,19 @@ import numpy as np
 import pytest
 
 from cell.recording.paths import body_entity, signal_entity, tcp_entity
-from cell.recording.readback import read_recording
-from cell.recording.session import attach_recorder, finish_recording, make_recorder
-from cell.runner import build_cell, run_cell, scenario_with
-from cell.scenario import load
+from line_helpers import missing_signals, record_line
 
 DURATION_S = 10.0     # carriers released, the first one at st1
 
 
 @pytest.fixture(scope="module")
 def recorded(tmp_path_factory):  # type: ignore[no-untyped-def]
-    scenario = scenario_with(load("in_line_nonsync"), 0, DURATION_S, None)
-    path = tmp_path_factory.mktemp("rrd") / "nonsync.rrd"
-    recorder = make_recorder(scenario, path)
-    cell = build_cell(scenario, recorder=recorder)
-    attach_recorder(cell, recorder)
-    report = run_cell(cell, 0, DURATION_S)
-    finish_recording(cell, recorder, report, path)
-    return cell, read_recording(path)
+    return record_line("in_line_nonsync", DURATION_S, tmp_path_factory.mktemp("rrd"))
 
 
 def test_every_signal_is_recorded(recorded) -> None:  # type: ignore[no-untyped-def]
     cell, rec = recorded
-    missing = [n for n in cell.image.names() if signal_entity(n) not in rec.entities]
-    assert missing == []
+    assert missing_signals(cell, rec) == []
     assert signal_entity("tf1.st1.buffer_count") in rec.entities
 
 

@@ -20,12 +20,11 @@ import numpy as np
 from cell.build.assemble import _add_pedestal_robot, device_spec
 from cell.build.cellmap import RobotMap, _id, _sensor_adr, _subtree
 from cell.build.frames import yaw_quat
-from cell.build.inline_model import (LineRobots, add_nozzle, add_part_pool, line_spec, part_ids,
-                                     world_T_transfer)
+from cell.build.inline_model import (LineRobots, add_nozzle, add_part_pool, compile_line,
+                                     line_spec, part_ids, world_T_transfer)
 from cell.devices import attach_device
 from cell.devices.rail import build_rail
 from cell.devices.tracking_belt import build_tracking_belt
-from cell.errors import ModelError
 from cell.scenario import Scenario
 
 # A moving-baseline robot's carriage waits this far along its rail's travel (m, chosen: a little
@@ -144,11 +143,7 @@ def _robot(model: mujoco.MjModel, r: str, rail: str) -> RobotMap:
 
 def compile_continuous(scenario: Scenario) -> ContinuousMap:
     """Compile the continuous line and look up its ids."""
-    try:
-        model = build_continuous_spec(scenario).compile()
-    except ValueError as exc:
-        raise ModelError(f"{scenario.source or scenario.name}: the continuous line's model does "
-                         f"not compile: {exc}") from None
+    model = compile_line(build_continuous_spec(scenario), scenario, "the continuous line")
     J, B, A, G, S = (mujoco.mjtObj.mjOBJ_JOINT, mujoco.mjtObj.mjOBJ_BODY,
                      mujoco.mjtObj.mjOBJ_ACTUATOR, mujoco.mjtObj.mjOBJ_GEOM,
                      mujoco.mjtObj.mjOBJ_SITE)

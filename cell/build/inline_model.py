@@ -198,13 +198,18 @@ def _robot(model: mujoco.MjModel, r: str) -> RobotMap:
                     home_q=(model.key_qpos[key][qadr].copy() if key >= 0 else np.zeros(6)))
 
 
+def compile_line(spec: mujoco.MjSpec, scenario: Scenario, what: str) -> mujoco.MjModel:
+    """`spec` compiled; ModelError naming the scenario and `what` when MuJoCo refuses it."""
+    try:
+        return spec.compile()
+    except ValueError as exc:
+        raise ModelError(f"{scenario.source or scenario.name}: {what}'s model does "
+                         f"not compile: {exc}") from None
+
+
 def compile_inline(scenario: Scenario) -> InlineMap:
     """Compile the in-line cell and look up its ids."""
-    try:
-        model = build_inline_spec(scenario).compile()
-    except ValueError as exc:
-        raise ModelError(f"{scenario.source or scenario.name}: the in-line cell's model does "
-                         f"not compile: {exc}") from None
+    model = compile_line(build_inline_spec(scenario), scenario, "the in-line cell")
     _, transfer_map = transfer_model(scenario)
     transfer = transfer_map(model, scenario)
     return InlineMap(model=model, robots=[_robot(model, r.name) for r in scenario.robots],

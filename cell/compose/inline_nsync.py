@@ -20,8 +20,8 @@ import numpy as np
 
 from cell.build.cellmap import site_pose
 from cell.build.frames import yaw_quat
-from cell.build.inline_model import (LineRobots, _robot, add_pedestal_robots, line_spec,
-                                     world_T_transfer)
+from cell.build.inline_model import (LineRobots, _robot, add_pedestal_robots, compile_line,
+                                     line_spec, world_T_transfer)
 from cell.build.program import robot_base
 from cell.compose.cell import robot_limits
 from cell.compose.inline import (InlineCell, StationParts, TransferBuild, _home,
@@ -31,7 +31,7 @@ from cell.report.nsync_report import nsync_transfer_section
 from cell.devices import attach_device
 from cell.devices import carrier_geometry as G
 from cell.devices.carrier_loop import build_carrier_loop
-from cell.errors import CellError, ModelError, ScenarioError
+from cell.errors import CellError, ScenarioError
 from cell.kinematics.robot_kinds import kind_robot
 from cell.scenario import Scenario
 from cell.scenario.nsync_check import geometry, program_of
@@ -206,10 +206,7 @@ def build_nsync_cell(scenario: Scenario, recorder: Any = None) -> CarrierLineCel
     source = scenario.source or scenario.name
     tf = scenario.transfer
     geo = geometry(scenario)
-    try:
-        m = _spec(scenario, geo).compile()
-    except ValueError as exc:
-        raise ModelError(f"{source}: the in-line cell's model does not compile: {exc}") from None
+    m = compile_line(_spec(scenario, geo), scenario, "the in-line cell")
     events: list[dict[str, Any]] = []
 
     def log(t: float, level: str, kind: str, detail: str) -> None:
