@@ -24,7 +24,7 @@ from cell.build.frames import rot_z
 from cell.build.inline_transfers import transfer_model
 from cell.devices.nozzle import build_nozzle
 from cell.errors import ModelError, ScenarioError
-from cell.scenario import Scenario
+from cell.scenario import RobotSpec, Scenario
 from cell.scenario.inline_check import nest_count
 
 # Parts in the pool beyond one per nest: the one being loaded and one leaving (chosen).
@@ -100,7 +100,7 @@ def line_spec(scenario: Scenario) -> mujoco.MjSpec:
     return spec
 
 
-def add_nozzle(spec: mujoco.MjSpec, robot: Any) -> None:
+def add_nozzle(spec: mujoco.MjSpec, robot: RobotSpec) -> None:
     """The sealing nozzle (`<robot>/t/`) on a robot's flange; ModelError without a flange."""
     flange = spec.site(f"{robot.name}/flange")
     if flange is None:

@@ -21,6 +21,7 @@ import mujoco
 import numpy as np
 
 from cell.build.assemble import FINISHED_RGBA, RAW_RGBA, SCRAP_RGBA, park_position
+from cell.build.continuous_model import ContinuousMap
 from cell.build.inline_model import InlineMap, world_T_transfer
 from cell.scenario import Scenario
 from cell.sim.blocks.base import DeviceIO, SensorFrame
@@ -106,8 +107,8 @@ class LinePlant(ABC):
 class StoredPartPlant(LinePlant):
     """A line plant whose parts wait in a store off the line (`park_position`) until loaded."""
 
-    def __init__(self, cmap: Any, scenario: Scenario, log: Callable[..., None],
-                 home_q: np.ndarray) -> None:
+    def __init__(self, cmap: InlineMap | ContinuousMap, scenario: Scenario,
+                 log: Callable[..., None], home_q: np.ndarray) -> None:
         super().__init__(cmap.model, log, home_q, cmap.robot_qpos, cmap.robot_act,
                          len(cmap.part_bodies))
         self.cmap = cmap
