@@ -29,6 +29,9 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--parts", type=int, help="stop after N finished parts")
     run.add_argument("--duration", type=float, metavar="S", help="stop after S simulated seconds")
     run.add_argument("--seed", type=int, help="random seed (arrivals, events)")
+    run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                     help="a scenario key and its value, e.g. transfer.speed_mps=0.08 (TOML "
+                          "value; repeat for more keys; machines.1.KEY for [[machines]])")
     run.add_argument("--json", metavar="PATH|-", help="write the report as JSON ('-' for stdout)")
     run.add_argument("--rrd", metavar="PATH", help="write a Rerun recording of the run")
     run.add_argument("--rrd-rate", type=float, default=30.0, metavar="HZ",
@@ -230,12 +233,14 @@ def _check_run_flags(args: argparse.Namespace) -> None:
 
 
 def _run(args: argparse.Namespace) -> int:
+    from cell.compare import parse_overrides
     from cell.report import format_report
     from cell.runner import run_scenario
     _check_run_flags(args)
     report = run_scenario(args.scenario, parts=args.parts, duration_s=args.duration,
                           seed=args.seed, rrd=args.rrd, rrd_rate_hz=args.rrd_rate,
-                          progress=not args.quiet and sys.stderr.isatty())
+                          progress=not args.quiet and sys.stderr.isatty(),
+                          overrides=parse_overrides(args.set))
     if args.json == "-":
         json.dump(report, sys.stdout, indent=2)
         print()

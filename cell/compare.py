@@ -52,8 +52,8 @@ def parse_overrides(args: list[str]) -> tuple[tuple[str, Any], ...]:
     for arg in args:
         key, values = parse_set(arg)
         if len(values) != 1:
-            raise ScenarioError(f"--set {arg}: expected one value (compare runs every scenario "
-                                "with it; a grid of values is `workcell sweep`)")
+            raise ScenarioError(f"--set {arg}: expected one value (a run, or every scenario of "
+                                "a compare, takes one; a grid of values is `workcell sweep`)")
         if key in out:
             raise ScenarioError(f"--set {key}: expected each key once")
         out[key] = values[0]

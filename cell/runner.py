@@ -52,9 +52,12 @@ def scenario_with(scenario: Scenario, parts: int | None, duration_s: float | Non
 def run_scenario(name: str | None = None, *, parts: int | None = None,
                  duration_s: float | None = None, seed: int | None = None,
                  rrd: str | None = None, rrd_rate_hz: float = 30.0,
-                 progress: bool = False) -> dict[str, Any]:
-    """Load, build and run a scenario; the report as a dict (see cell.report)."""
-    scenario = scenario_with(load(name), parts, duration_s, seed)
+                 progress: bool = False,
+                 overrides: tuple[tuple[str, Any], ...] = ()) -> dict[str, Any]:
+    """Load, build and run a scenario; the report as a dict (see cell.report). `overrides`
+    are (key, value) pairs set in the scenario as `--set KEY=VALUE` does."""
+    scenario = scenario_with(load(name, dict(overrides)) if overrides else load(name), parts,
+                             duration_s, seed)
     recorder = None
     if rrd:
         from cell.recording.session import make_recorder
