@@ -21,7 +21,7 @@ import numpy as np
 from cell.build.cellmap import site_pose
 from cell.build.continuous_model import RAIL_HOME_M, ContinuousMap, compile_continuous
 from cell.build.program import robot_base
-from cell.compose.inline import InlineCell, _tool_orientation, seam_path
+from cell.compose.inline import InlineCell, _tool_orientation, line_watch, seam_path
 from cell.compose.robots import RobotGroup
 from cell.errors import ScenarioError, UnreachableError
 from cell.kinematics.robot_kinds import kind_robot
@@ -258,7 +258,7 @@ def build_continuous_cell(scenario: Scenario, recorder: Any = None) -> Continuou
     controllers.check_signals(image)
     servo_group = RobotGroup(servos_in_robot_order(stations, scenario))
     sim = Simulation(plant, image, servo_group, [controllers], scan_s=run.scan_s,
-                     path_rate_hz=run.path_rate_hz, source=source, watch=_watch(cmap),
+                     path_rate_hz=run.path_rate_hz, source=source, watch=line_watch(cmap),
                      recorder=recorder, io_blocks=[s.probe for s in stations],
                      skip_quiescent=False)
     transfer = ContinuousTransfer([belt], [], belt)
@@ -272,27 +272,3 @@ def servos_in_robot_order(stations: list[TrackingStationParts],
     """The stations' servos ordered as their robots are in the scenario (the plant's joints)."""
     by_robot = {s.robot.name: s.robot for s in stations}
     return [by_robot[r.name] for r in scenario.robots]
-
-
-def _watch(cmap: ContinuousMap) -> tuple[np.ndarray, dict[int, str]]:
-    """Geom -> group for the contact check: each robot with its nozzle (and carriage) a group of
-    its own (named "robot"), the belt, the parts."""
-    m = cmap.model
-    mask = np.zeros(m.ngeom, dtype=np.int8)
-    names = {1: "transfer", 2: "part"}
-    parts = {int(b) for b in cmap.part_bodies}
-    group_of: dict[int, int] = {}
-    for k, rm in enumerate(cmap.robots):
-        g = 3 + k
-        names[g] = "robot"
-        root = min(rm.bodies)
-        group_of.update({b: g for b in rm.bodies if b != root})
-    for g in range(m.ngeom):
-        b = int(m.geom_bodyid[g])
-        if b in group_of:
-            mask[g] = group_of[b]
-        elif b in cmap.transfer.bodies:
-            mask[g] = 1
-        elif b in parts:
-            mask[g] = 2
-    return mask, names

@@ -332,7 +332,7 @@ def build_inline_cell(scenario: Scenario, recorder: Any = None) -> InlineCell:
     servo = RobotGroup([s.robot for s in stations])
     sim = Simulation(plant, image, servo, [controllers], scan_s=scenario.run.scan_s,
                      path_rate_hz=scenario.run.path_rate_hz, source=source,
-                     watch=_watch(cmap), recorder=recorder, skip_quiescent=False)
+                     watch=line_watch(cmap), recorder=recorder, skip_quiescent=False)
     kind = InlineCell
     if scenario.part_types:   # a mix of part types: cell.compose.inline_mix
         from cell.compose.inline_mix import MixInlineCell
@@ -341,9 +341,10 @@ def build_inline_cell(scenario: Scenario, recorder: Any = None) -> InlineCell:
                 [cfg for cfg, *_ in zones.values()], events, programs)
 
 
-def _watch(cmap: InlineMap) -> tuple[np.ndarray, dict[int, str]]:
-    """Geom -> group for the contact check: each robot with its nozzle a group of its own
-    (named "robot"), the transfer, the parts."""
+def line_watch(cmap: Any) -> tuple[np.ndarray, dict[int, str]]:
+    """Geom -> group for the contact check of a line's map (an intermittent or a continuous
+    one: `model`, `part_bodies`, `robots`, `transfer.bodies`): each robot with its nozzle (and
+    carriage) a group of its own (named "robot"), the transfer, the parts."""
     m = cmap.model
     mask = np.zeros(m.ngeom, dtype=np.int8)
     names = {1: "transfer", 2: "part"}
