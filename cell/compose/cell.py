@@ -60,6 +60,20 @@ class Cell:
     payload_checks: list[PayloadCheck] = field(default_factory=list)
 
 
+def event_log(recorder: Any = None) -> tuple[list[dict[str, Any]],
+                                                Callable[[float, str, str, str], None]]:
+    """The run's event list and the `log(t, level, kind, detail)` that appends to it (and to
+    the recording, when there is one); every composition hands `log` to its blocks."""
+    events: list[dict[str, Any]] = []
+
+    def log(t: float, level: str, kind: str, detail: str) -> None:
+        events.append({"t": round(float(t), 6), "kind": kind, "detail": detail, "level": level})
+        if recorder is not None:
+            recorder.event(t, level, kind, detail)
+
+    return events, log
+
+
 def _watch(cmap: CellMap) -> tuple[np.ndarray, dict[int, str]]:
     """Geom -> group id for the contact check (each robot and its gripper vs machine, conveyor,
     pallet, the safety devices and the other robots). The first robot is group 1, each further
@@ -158,12 +172,7 @@ def build_cell(scenario: Scenario, recorder=None,
         from cell.compose.inline import build_inline_cell
         return build_inline_cell(scenario, recorder=recorder)
     cmap = compile_cell(scenario)
-    events: list[dict[str, Any]] = []
-
-    def log(t: float, level: str, kind: str, detail: str) -> None:
-        events.append({"t": round(float(t), 6), "kind": kind, "detail": detail, "level": level})
-        if recorder is not None:
-            recorder.event(t, level, kind, detail)
+    events, log = event_log(recorder)
 
     robots = scenario.all_robots
     # Robots that share the conveyor's pick take turns in its zone (controllers.zone).

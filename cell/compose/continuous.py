@@ -21,6 +21,7 @@ import numpy as np
 from cell.build.cellmap import site_pose
 from cell.build.continuous_model import RAIL_HOME_M, ContinuousMap, compile_continuous
 from cell.build.program import robot_base
+from cell.compose.cell import event_log
 from cell.compose.inline import InlineCell, _tool_orientation, line_watch, seam_path
 from cell.compose.robots import RobotGroup
 from cell.errors import ScenarioError, UnreachableError
@@ -178,12 +179,7 @@ def build_continuous_cell(scenario: Scenario, recorder: Any = None) -> Continuou
     """Compose plant, servos and station controllers of a continuous in-line cell."""
     source = scenario.source or scenario.name
     cmap = compile_continuous(scenario)
-    events: list[dict[str, Any]] = []
-
-    def log(t: float, level: str, kind: str, detail: str) -> None:
-        events.append({"t": round(float(t), 6), "kind": kind, "detail": detail, "level": level})
-        if recorder is not None:
-            recorder.event(t, level, kind, detail)
+    events, log = event_log(recorder)
 
     m = cmap.model
     data = mujoco.MjData(m)

@@ -24,7 +24,7 @@ from cell.build.cellmap import site_pose
 from cell.build.frames import rot_x, rot_z
 from cell.build.inline_model import InlineMap, compile_inline, world_T_transfer
 from cell.build.program import robot_base
-from cell.compose.cell import robot_limits
+from cell.compose.cell import event_log, robot_limits
 from cell.compose.robots import RobotGroup
 from cell.errors import CellError, ScenarioError
 from cell.io_inline import nest_signal
@@ -239,12 +239,7 @@ def build_inline_cell(scenario: Scenario, recorder: Any = None) -> InlineCell:
         raise ScenarioError(f"{source}: transfer.kind: '{scenario.transfer.kind}' is not built "
                             f"in this version; expected one of {', '.join(sorted(TRANSFERS))}")
     cmap = compile_inline(scenario)
-    events: list[dict[str, Any]] = []
-
-    def log(t: float, level: str, kind: str, detail: str) -> None:
-        events.append({"t": round(float(t), 6), "kind": kind, "detail": detail, "level": level})
-        if recorder is not None:
-            recorder.event(t, level, kind, detail)
+    events, log = event_log(recorder)
 
     m = cmap.model
     data = mujoco.MjData(m)

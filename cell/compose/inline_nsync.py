@@ -23,7 +23,7 @@ from cell.build.frames import yaw_quat
 from cell.build.inline_model import (LineRobots, _robot, add_pedestal_robots, compile_line,
                                      line_spec, world_T_transfer)
 from cell.build.program import robot_base
-from cell.compose.cell import robot_limits
+from cell.compose.cell import event_log, robot_limits
 from cell.compose.inline import (InlineCell, StationParts, TransferBuild, _home,
                                  _tool_orientation, _zones, seam_path)
 from cell.compose.robots import RobotGroup
@@ -207,12 +207,7 @@ def build_nsync_cell(scenario: Scenario, recorder: Any = None) -> CarrierLineCel
     tf = scenario.transfer
     geo = geometry(scenario)
     m = compile_line(_spec(scenario, geo), scenario, "the in-line cell")
-    events: list[dict[str, Any]] = []
-
-    def log(t: float, level: str, kind: str, detail: str) -> None:
-        events.append({"t": round(float(t), 6), "kind": kind, "detail": detail, "level": level})
-        if recorder is not None:
-            recorder.event(t, level, kind, detail)
+    events, log = event_log(recorder)
 
     p = f"{tf.name}/"
     robot_maps = [_robot(m, r.name) for r in scenario.robots]
