@@ -5,9 +5,10 @@
                         [--runs-only] [--partial PATH] [--json PATH]
     python bench/run.py --merge A.json B.json ... [--json PATH]
 
-For the default scenario, the double-gripper one, the two-machine cell and the mobile cell
-(`mobile_rail`), in one process:
-- the real-time factor over a whole 8-hour shift (28,800 s simulated; 20-50 min of wall time
+For the default scenario, the double-gripper one, the two-machine cell, the mobile cell
+(`mobile_rail`) and the in-line cells (`in_line_intermittent`, `in_line_continuous`,
+`in_line_nonsync`), in one process:
+- the real-time factor over a whole 8-hour shift (28,800 s simulated; 20-80 min of wall time
   each here, with a progress bar), or over a slice of `--slice-s` seconds extrapolated to the
   shift (`--quick`: 120 s slices and small sweeps, a check in a few minutes);
 - the Python cost per PLC scan (wall time of everything but mj_step, over the scans) and the
@@ -68,9 +69,12 @@ from layout_fit import try_layouts, verdict
 from run_figures import SHIFT_S, picture, table
 
 BENCH_DIR = Path(__file__).resolve().parent
-# The three robot-centred cells with targets, and the mobile cell (an arm on a floor track serving
-# three machining centres; the specification sets it no target, the table shows "-").
-SCENARIOS = ("robot_centred", "robot_centred_double", "robot_centred_2mc", "mobile_rail")
+# The three robot-centred cells with targets, the mobile cell (an arm on a floor track serving
+# three machining centres) and the in-line cells with each transfer system (two sealing stations
+# on a walking beam, a belt they track, carriers on a free-flow loop); the specification sets the
+# last four no target, the table shows "-".
+SCENARIOS = ("robot_centred", "robot_centred_double", "robot_centred_2mc", "mobile_rail",
+             "in_line_intermittent", "in_line_continuous", "in_line_nonsync")
 SWEEP_ARRIVAL_PERIOD_S = 2.0           # faster than any cycle: the belt queue fills
 # The speed specification, second round: real-time factor over a whole shift, per cell (the
 # default cell's 100 is a shift in at most 288 s).
@@ -188,8 +192,14 @@ def _record(name: str, sc: Any, cell: Any, wall: float, cpu: float, build_s: flo
             "scans": scans[0],
             "mean_awake_trees": awake[0] / max(scans[0], 1), "ntree": cell.plant.m.ntree,
             "mean_contacts": ncon[0] / max(scans[0], 1), "parts_completed": counts["parts_completed"],
-            "parts_released": counts["parts_released"], "pool": len(cell.cmap.part_bodies),
+            "parts_released": counts["parts_released"], "pool": _pool(cell.cmap),
             "events": len(cell.events)}
+
+
+def _pool(cmap: Any) -> int:
+    """Parts the model holds: the pool's bodies, or on the carrier line one part per carrier."""
+    bodies = getattr(cmap, "part_bodies", None)
+    return len(bodies if bodies is not None else cmap.part_geoms)
 
 
 def _largest_dt_s(scan_s: float, path_period_s: float) -> float:

@@ -31,7 +31,9 @@ def test_bench_writes_every_figure(tmp_path: Path) -> None:
                    "--layout-s", "0.5", "--json", str(out)])
     res = json.loads(out.read_text())
     assert [r["scenario"] for r in res["runs"]] == ["robot_centred", "robot_centred_double",
-                                                   "robot_centred_2mc", "mobile_rail"]
+                                                   "robot_centred_2mc", "mobile_rail",
+                                                   "in_line_intermittent", "in_line_continuous",
+                                                   "in_line_nonsync"]
     for r in res["runs"]:
         assert r["sim_s"] >= 1.0 - 1e-9 and r["steps"] > 0
         # Python per scan and physics per simulated second, from the split and the scan count.
