@@ -29,7 +29,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 import time
 from collections import defaultdict
 from pathlib import Path
@@ -37,21 +36,17 @@ from typing import Any
 
 import mujoco
 import numpy as np
+from physics_profile import PHASES, STAGES
+from robot_twin_clear import Clearance
+from robot_twin_model import RobotTwin
+from robot_twin_report import print_report, verdict
+
+from cell.runner import build_cell, scenario_with
+from cell.scenario import load
+from cell.sim.quiescence import STILL_ACC_TOL, STILL_VEL_TOL
+from cell.sim.twin import TreeTwin
 
 BENCH_DIR = Path(__file__).resolve().parent
-if str(BENCH_DIR) not in sys.path:
-    sys.path.insert(0, str(BENCH_DIR))
-
-from physics_profile import PHASES, STAGES  # noqa: E402
-from robot_twin_clear import Clearance  # noqa: E402
-from robot_twin_model import RobotTwin  # noqa: E402
-from robot_twin_report import print_report, verdict  # noqa: E402
-
-from cell.runner import build_cell, scenario_with  # noqa: E402
-from cell.scenario import load  # noqa: E402
-from cell.sim.quiescence import STILL_ACC_TOL, STILL_VEL_TOL  # noqa: E402
-from cell.sim.twin import TreeTwin  # noqa: E402
-
 _STAGE_IDS = [int(mujoco.mjtTimer.__members__[k]) for k in STAGES]
 SAMPLE_EVERY = 7          # every 7th eligible call is replayed on shadow copies (cost, exactness)
 EXACT_TOL = 1e-10         # agreement "to rounding", in the state's units (rad, m, rad/s, m/s)

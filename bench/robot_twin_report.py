@@ -107,7 +107,7 @@ def verdict(scenario: str, sim: Any, sc: Any, acc: dict, totals: dict, one_call:
 
 def print_report(r: dict[str, Any]) -> None:
     """The rich table of one cell's record."""
-    con = Console()
+    con = Console(width=170)
     v = r["verdict"]
     con.print(f"[bold]{r['scenario']}[/]: {r['sim_s']:.0f} s simulated, run CPU {r['run_cpu_s']:.1f} s "
               f"(probes {r['probe_cpu_s']:.1f} s apart), physics {100 * r['physics_share_cpu']:.0f} % "

@@ -18,9 +18,10 @@ from cell.runner import build_cell, scenario_with
 from cell.scenario import load
 
 ROOT = Path(__file__).resolve().parents[1]
-# Worst one-call differences measured over 600 s of the default cell (bench/results/robot_twin_*.json):
-# the Newton solver's line search ends at a different point on the robot's island when a finger
-# limit engages (its tolerance is scaled by the island), a few calls in a thousand.
+# Worst one-call differences measured over 600 s of the default cell (bench/results/
+# robot_twin_robot_centred.json): 3.0e-9 rad and 7.8e-7 rad/s, where the Newton solver stops its
+# line search on the robot's island at a different point than on the twin's (a finger at its
+# limit); most calls agree to 1e-15.
 QPOS_TOL = 1e-8     # rad, m
 QVEL_TOL = 1e-5     # rad/s, m/s
 SIM_S = 8.0         # the first pick, and a move with the part, in the default cell
