@@ -298,9 +298,10 @@ def measure(scenario: str, sim_s: float) -> dict[str, Any]:
     close_stretch()
     r = verdict(scenario, sim, sc, acc, totals, one_call, stretches, cpu, wall, cpu_phys[0],
                 probe[0], variants, len(cell.events), EXACT_TOL)
+    per_step = {k: 1e6 / max(totals[f"{k.rsplit('_', 1)[0]}_sample_steps"], 1) for k in stages}
     r["stages_us_per_step_sampled"] = {
-        k: {n.removeprefix("mjTIMER_").lower(): x / max(totals[f"{k.rsplit('_', 1)[0]}_sample_steps"], 1) * 1e6
-            for n, x in zip(STAGES, v)} for k, v in stages.items()}
+        k: {n.removeprefix("mjTIMER_").lower(): x * per_step[k] for n, x in zip(STAGES, v)}
+        for k, v in stages.items()}
     r["rest_moving_by_body_steps"] = dict(sorted(moving_what.items(), key=lambda kv: -kv[1]))
     return r
 

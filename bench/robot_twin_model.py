@@ -10,7 +10,7 @@ coupling, the joint, torque, tendon and pad sensors, the active grasp welds, the
 contacts (MuJoCo's own collision among what is left).
 
 How the numbers are copied. Compiling the cut spec derives some numbers from the model as a whole
-(the mean inertia the solver scales its tolerance by, the inverse weights, the actuators' acc0),
+(the model statistics, the inverse weights, the actuators' acc0),
 so after compiling every per-object array of MjModel (body_, jnt_, dof_, geom_, site_, actuator_,
 sensor_, eq_, tendon_ and qpos0 / qpos_spring) is copied over from the cell's compiled model for
 the objects the twin keeps, matched by name (dofs and qpos through their joints), all but the
@@ -88,6 +88,10 @@ def _pairs(m: mujoco.MjModel, t: mujoco.MjModel, obj: int, n_t: int) -> tuple[np
     return np.array(cell_ids, dtype=np.intp), np.array(twin_ids, dtype=np.intp)
 
 
+def _ids(a: list[int]) -> np.ndarray:
+    return np.array(a, dtype=np.intp)
+
+
 def _maps(m: mujoco.MjModel, t: mujoco.MjModel) -> Maps:
     body = _pairs(m, t, _OBJ.mjOBJ_BODY, t.nbody)
     jnt = _pairs(m, t, _OBJ.mjOBJ_JOINT, t.njnt)
@@ -105,12 +109,11 @@ def _maps(m: mujoco.MjModel, t: mujoco.MjModel) -> Maps:
     for c, w in zip(*sensor):
         cs += range(int(m.sensor_adr[c]), int(m.sensor_adr[c] + m.sensor_dim[c]))
         ts += range(int(t.sensor_adr[w]), int(t.sensor_adr[w] + t.sensor_dim[w]))
-    ip = lambda a: np.array(a, dtype=np.intp)   # noqa: E731
-    return Maps(body=body, jnt=jnt, dof=(ip(cv), ip(tv)), qpos=(ip(cq), ip(tq)),
+    return Maps(body=body, jnt=jnt, dof=(_ids(cv), _ids(tv)), qpos=(_ids(cq), _ids(tq)),
                 geom=_pairs(m, t, _OBJ.mjOBJ_GEOM, t.ngeom),
                 site=_pairs(m, t, _OBJ.mjOBJ_SITE, t.nsite),
                 actuator=_pairs(m, t, _OBJ.mjOBJ_ACTUATOR, t.nu), sensor=sensor,
-                sensordata=(ip(cs), ip(ts)), eq=_pairs(m, t, _OBJ.mjOBJ_EQUALITY, t.neq),
+                sensordata=(_ids(cs), _ids(ts)), eq=_pairs(m, t, _OBJ.mjOBJ_EQUALITY, t.neq),
                 tendon=_pairs(m, t, _OBJ.mjOBJ_TENDON, t.ntendon))
 
 

@@ -19,9 +19,9 @@ from cell.scenario import load
 
 ROOT = Path(__file__).resolve().parents[1]
 # Worst one-call differences measured over 600 s of the default cell (bench/results/
-# robot_twin_robot_centred.json): 3.0e-9 rad and 7.8e-7 rad/s, where the Newton solver stops its
-# line search on the robot's island at a different point than on the twin's (a finger at its
-# limit); most calls agree to 1e-15.
+# robot_twin_robot_centred.json): 3.0e-9 rad and 7.8e-7 rad/s, where the Newton solver, scaling
+# its convergence tests differently on the robot's island in the cell, stops its line search at a
+# different point than on the twin (a finger limit engaging); most calls agree to 1e-15.
 QPOS_TOL = 1e-8     # rad, m
 QVEL_TOL = 1e-5     # rad/s, m/s
 SIM_S = 8.0         # the first pick, and a move with the part, in the default cell
