@@ -17,11 +17,13 @@ SHIFT_S = 28_800.0                     # an 8-hour shift, s (the speed specifica
 
 def table(results: dict[str, Any]) -> None:
     from rich.table import Table
-    con = Console(width=220)
+    con = Console(width=250)
     t = Table(title=f"workcell speed ({results['machine']['cpus']} cpus, "
                     f"{'whole shift' if not results['extrapolated'] else 'slice'} "
                     f"{results['slice_s']:g} s, {results.get('date', '')})")
-    for col in ("scenario", "sim s", "RTF", "RTF cpu", "shift wall s", "target", "py us/scan cpu",
+    t.add_column("scenario", no_wrap=True)
+    for col in ("sim s", "RTF", "RTF cpu", "shift wall s", "shift cpu s", "target",
+                "parts done", "py us/scan cpu",
                 "phys us/sim s cpu", "py share", "physics", "controllers", "signals", "recording",
                 "loop", "us/step phys", "ceiling RTF", "awake trees", "contacts", "skipped"):
         t.add_column(col, justify="right")
@@ -30,8 +32,13 @@ def table(results: dict[str, Any]) -> None:
         tot = r["wall_s"]
         pct = {k: f"{100 * v / tot:.0f} %" for k, v in sp.items()}
         target = results["targets"]["rtf_by_scenario"].get(r["scenario"])
-        t.add_row(r["scenario"] + (" (cut short)" if r.get("partial") else ""), f"{r['sim_s']:.0f}", f"{r['rtf']:.1f}", f"{r['rtf_cpu']:.1f}",
-                  f"{SHIFT_S / r['rtf']:.0f}", "-" if target is None else f"{target:g}",
+        # A run shorter than the shift: cut short (a --partial record) or a slice extrapolated.
+        short = " (cut short)" if r.get("partial") else (
+            " (slice)" if r["sim_s"] < SHIFT_S - 1.0 else "")
+        t.add_row(r["scenario"] + short, f"{r['sim_s']:.0f}", f"{r['rtf']:.1f}",
+                  f"{r['rtf_cpu']:.1f}", f"{SHIFT_S / r['rtf']:.0f}",
+                  f"{SHIFT_S / r['rtf_cpu']:.0f}", "-" if target is None else f"{target:g}",
+                  str(r["parts_completed"]),
                   f"{r['python_us_per_scan_cpu']:.0f}", f"{r['physics_us_per_sim_s_cpu']:.0f}",
                   f"{100 * r['python_share']:.0f} %", pct["physics"],
                   pct["controllers"], pct["signals"], pct["recording"], pct["loop"],
