@@ -59,6 +59,10 @@ def _parser() -> argparse.ArgumentParser:
     sw.add_argument("--json", metavar="PATH|-", help="write the results as JSON ('-' for stdout)")
     sw.add_argument("--png", metavar="PATH", help="draw cycle time and throughput to a PNG")
     sw.add_argument("--csv", metavar="PATH|-", help="write the results as CSV, a row per point")
+    sw.add_argument("--journal", metavar="PATH", help="append each point to PATH (JSON lines) "
+                    "as it finishes; the same command run again with the same PATH resumes, "
+                    "running only the points missing from it. Failed points are in it too and "
+                    "are not run again: fix the grid and start a new journal for them")
     _backend_flags(sw)
     sw.add_argument("--quiet", action="store_true", help="no progress bar")
 
@@ -257,14 +261,25 @@ def _run(args: argparse.Namespace) -> int:
     return 0
 
 
-class _Progress:
-    """A rich progress bar of finished runs on a terminal's stderr (nothing otherwise)."""
+# Rich's window for the speed behind the time remaining, s: the whole night, so the estimate is
+# the mean over every point finished since the start, not over the last half minute's few.
+PROGRESS_SPEED_WINDOW_S = 24 * 3600.0
 
-    def __init__(self, label: str, quiet: bool) -> None:
+
+class _Progress:
+    """A rich progress bar of finished runs on a terminal's stderr (nothing otherwise): runs
+    done / total, elapsed and estimated remaining time. `console`: draw there, terminal or not."""
+
+    def __init__(self, label: str, quiet: bool, console: object | None = None) -> None:
         self.bar = None
-        if not quiet and sys.stderr.isatty():
-            from rich.progress import Progress
-            self.bar = Progress(transient=True)
+        self.resumed = False
+        if not quiet and (console is not None or sys.stderr.isatty()):
+            from rich.progress import (BarColumn, MofNCompleteColumn, Progress, TextColumn,
+                                       TimeElapsedColumn, TimeRemainingColumn)
+            self.bar = Progress(TextColumn("{task.description}"), BarColumn(),
+                                MofNCompleteColumn(), TimeElapsedColumn(), TextColumn("eta"),
+                                TimeRemainingColumn(), transient=True, console=console,
+                                speed_estimate_period=PROGRESS_SPEED_WINDOW_S)
             self.task = self.bar.add_task(label, total=None)
 
     def __enter__(self) -> "_Progress":
@@ -279,6 +294,11 @@ class _Progress:
     def done(self, done: int, total: int) -> None:
         if self.bar is not None:
             self.bar.update(self.task, completed=done, total=total)
+
+    def resume(self, done: int, total: int) -> None:
+        """Points done before this run (a journal's): done, but no part of the speed."""
+        if self.bar is not None:
+            self.bar.reset(self.task, total=total, completed=done)
 
 
 def _sweep(args: argparse.Namespace) -> int:
@@ -297,9 +317,20 @@ def _sweep(args: argparse.Namespace) -> int:
     seeds = (sweep.parse_seeds(args.seeds) if args.seeds else
              sf.seeds or [load(sf.scenario).run.seed])
     with _Progress("sweep", args.quiet) as bar:
-        result = sweep.sweep(sf.scenario, sets, seeds, parts=parts, duration_s=duration,
-                             workers=args.workers, on_point=bar.done, points=sf.points,
-                             backend=args.backend, address=args.address, file=args.file)
+        def resumed(done: int, total: int) -> None:
+            bar.resume(done, total)
+            print(f"resumed {done} of {total} points from {args.journal}", file=sys.stderr)
+        try:
+            result = sweep.sweep(sf.scenario, sets, seeds, parts=parts, duration_s=duration,
+                                 workers=args.workers, on_point=bar.done, points=sf.points,
+                                 backend=args.backend, address=args.address, file=args.file,
+                                 journal=args.journal, on_resume=resumed)
+        except KeyboardInterrupt:
+            if args.journal:
+                print(f"workcell: interrupted; the finished points are in {args.journal}: "
+                      "run the same command again to resume", file=sys.stderr)
+                return 130
+            raise
     if args.json == "-":
         sweep.write_json(result, "-")
     else:
@@ -310,7 +341,10 @@ def _sweep(args: argparse.Namespace) -> int:
         write_csv(sweep.csv_rows(result), args.csv)
     if args.png:
         sweep.picture(result, Path(args.png))
-    return 0
+    failed = sweep.failed_lines(result)
+    for line in failed:
+        print(f"workcell: {line}", file=sys.stderr)
+    return EXIT_BAD_INPUT if failed else 0
 
 
 def _compare(args: argparse.Namespace) -> int:

@@ -9,7 +9,10 @@ a grid or a list of points as well. Every point is the scenario with those keys 
 run headless to its report, by `--workers` local processes or on Ray (cell.backend). Points
 come back in grid order whatever the workers' order, so the same sweep gives the same results
 on either backend; each point's report is the one `workcell run` gives for that scenario and
-seed.
+seed. A point that fails when it runs (a CellError, e.g. a station its values put out of reach)
+is a row with its `error` and no figures, and the others run. With a journal
+(cell.sweep_journal) every finished point is on disk as it finishes and a sweep run again with
+the same journal runs only the points missing from it.
 """
 
 from __future__ import annotations
@@ -24,9 +27,11 @@ import tomllib
 from pathlib import Path
 from typing import Any, Callable
 
+from cell import __version__
 from cell import backend as backends
+from cell import sweep_journal
 from cell.errors import CellError, ScenarioError
-from cell.scenario import load
+from cell.scenario import load, resolve_path
 from cell.scenario.schema import RunSpec
 
 # Figures of each point's report kept in the sweep's table and JSON (the report's own keys).
@@ -34,6 +39,9 @@ FIGURES = ("parts_released", "parts_completed", "parts_in_process", "parts_waiti
            "parts_scrapped", "parts_missed", "cycle_time_s", "analytic_cycle_time_s",
            "throughput_per_hour", "first_part_s", "lead_time_s", "sim_time_s", "wall_time_s",
            "realtime_factor")
+# The keys of every row, as a journal's lines must hold them too ("error": None for a run).
+ROW_KEYS = ("index", "set", "seed", "robot", *FIGURES, "utilization", "interlock_waits_s",
+            "scrapped", "error")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -44,7 +52,11 @@ class Point:
     seed: int
 
     def label(self) -> str:
-        return ", ".join(f"{k}={_text(v)}" for k, v in self.values) or "as in the file"
+        return _label(dict(self.values))
+
+
+def _label(values: dict[str, Any]) -> str:
+    return ", ".join(f"{k}={_text(v)}" for k, v in values.items()) or "as in the file"
 
 
 def parse_set(arg: str) -> tuple[str, list[Any]]:
@@ -152,42 +164,75 @@ def run_point(scenario: str | None, point: Point, parts: int | None,
     row["utilization"] = report["utilization"]
     row["interlock_waits_s"] = report["interlock_waits_s"]
     row["scrapped"] = report["scrapped"]
+    row["error"] = None
+    return row
+
+
+def failed_row(scenario: str | None, point: Point, error: str) -> dict[str, Any]:
+    """The row of a point whose run failed: its values, seed and error; no figures (None)."""
+    try:
+        robot = load(scenario, dict(point.values)).robot.name
+    except CellError:
+        robot = None
+    row = dict.fromkeys(ROW_KEYS)
+    row.update({"index": point.index, "set": dict(point.values), "seed": point.seed,
+                "robot": robot, "error": error.replace("\n", " ")})
     return row
 
 
 def _task(args: tuple[str | None, Point, int | None, float | None]) -> dict[str, Any]:
-    point = args[1]
     try:
         return run_point(*args)
-    except CellError as exc:   # e.g. a station out of reach: say which point
-        raise type(exc)(f"sweep point {point.index} ({point.label()}, seed {point.seed}): "
-                        f"{exc}") from None
+    except CellError as exc:   # e.g. a station out of reach: this point fails, the others run
+        return failed_row(args[0], args[1], str(exc))
 
 
 def sweep(scenario: str | None, sets: list[tuple[str, list[Any]]], seeds: list[int], *,
           parts: int | None = None, duration_s: float | None = None, workers: int = 1,
           on_point: Callable[[int, int], None] | None = None,
           points: list[dict[str, Any]] | None = None, backend: str = "local",
-          address: str | None = None, file: str | None = None) -> dict[str, Any]:
+          address: str | None = None, file: str | None = None,
+          journal: str | Path | None = None,
+          on_resume: Callable[[int, int], None] | None = None) -> dict[str, Any]:
     """Run the grid of `points` x `sets` x `seeds` on `backend` (`workers` local processes, or
-    Ray: cell.backend); rows in grid order. `file` is the sweep file the grid came from."""
+    Ray: cell.backend); rows in grid order. `file` is the sweep file the grid came from.
+
+    `journal`: a path where each finished point is appended (cell.sweep_journal); the points
+    already in it are not run again (`on_resume(resumed, total)` is told how many), and
+    `on_point(done, total)` counts them as done.
+    """
     if workers < 1:
         raise ScenarioError(f"--workers: expected 1 or more worker processes, got {workers}")
     backends.check_backend(backend, address)
     grid_points = grid(sets, seeds, points)
     check_points(scenario, grid_points)
-    tasks = [(scenario, p, parts, duration_s) for p in grid_points]
-    rows: list[dict[str, Any]] = []
-    w0 = time.perf_counter()
-    for row in backends.run_tasks(_task, tasks, workers, backend=backend, address=address):
-        rows.append(row)
-        if on_point is not None:
-            on_point(len(rows), len(tasks))
-    rows.sort(key=lambda r: r["index"])
     name = load(scenario).name
+    head = sweep_journal.header(
+        version=__version__, scenario=name, scenario_file=resolve_path(scenario), grid=sets,
+        points=points or [], seeds=seeds, parts=parts, duration_s=duration_s, file=file)
+    expected = [(json.loads(json.dumps(dict(p.values))), p.seed) for p in grid_points]
+    w0 = time.perf_counter()
+    with sweep_journal.open_journal(journal, head, expected, ROW_KEYS) as jr:
+        rows = dict(jr.rows)
+        total = len(grid_points)
+        if rows and on_resume is not None:
+            on_resume(len(rows), total)
+        if rows and on_point is not None:
+            on_point(len(rows), total)
+        tasks = [(scenario, p, parts, duration_s) for p in grid_points if p.index not in rows]
+        for row in backends.run_tasks(_task, tasks, workers, backend=backend, address=address):
+            rows[row["index"]] = jr.append(row)
+            if on_point is not None:
+                on_point(len(rows), total)
     return {"scenario": name, "keys": point_keys(grid_points), "seeds": seeds,
-            "workers": workers, "wall_time_s": time.perf_counter() - w0, "points": rows,
-            "file": file}
+            "workers": workers, "wall_time_s": time.perf_counter() - w0,
+            "points": [rows[i] for i in sorted(rows)], "file": file}
+
+
+def failed_lines(result: dict[str, Any]) -> list[str]:
+    """One line per point that failed, naming it and its error."""
+    return [f"sweep point {r['index']} ({_label(r['set'])}, seed {r['seed']}): {r['error']}"
+            for r in result["points"] if r.get("error")]
 
 
 def summary_rows(result: dict[str, Any]) -> list[dict[str, Any]]:
@@ -208,22 +253,29 @@ def summary_rows(result: dict[str, Any]) -> list[dict[str, Any]]:
 
 
 def format_table(result: dict[str, Any]) -> str:
-    """The sweep as a text table: one row per point."""
+    """The sweep as a text table: one row per point (a failed one with its reason)."""
     from rich.console import Console
     from rich.table import Table
+    failed = any(r.get("error") for r in result["points"])
     t = Table(title=f"sweep of {result['scenario']}: {len(result['points'])} runs, "
                     f"{result['workers']} worker(s), {result['wall_time_s']:.1f} s")
     for col in (*result["keys"], "seed", "finished", "released", "scrapped", "cycle s",
                 "analytic s", "parts/h", "robot busy"):
         t.add_column(col, justify="right")
+    if failed:
+        t.add_column("failed", justify="left", ratio=1)
     for r in result["points"]:
+        cells = [_text(r["set"][k]) if k in r["set"] else "-" for k in result["keys"]]
+        cells.append(str(r["seed"]))
+        if r.get("error"):
+            t.add_row(*cells, "failed", *("-" * 6), r["error"])
+            continue
         robot = _robot_busy(r)
-        t.add_row(*(_text(r["set"][k]) if k in r["set"] else "-" for k in result["keys"]),
-                  str(r["seed"]),
+        t.add_row(*cells,
                   str(r["parts_completed"]), str(r["parts_released"]), str(r["parts_scrapped"]),
                   _num(_figure(r, "cycle_time_s"), 2), _num(r["analytic_cycle_time_s"], 2),
                   _num(r["throughput_per_hour"], 0),
-                  "-" if robot is None else f"{100 * robot:.0f} %")
+                  "-" if robot is None else f"{100 * robot:.0f} %", *([""] if failed else []))
     con = Console(width=160, record=True, file=open(os.devnull, "w"))
     con.print(t)
     return con.export_text()
@@ -231,7 +283,7 @@ def format_table(result: dict[str, Any]) -> str:
 
 def _robot_busy(row: dict[str, Any]) -> float | None:
     """The robot's busy share of the run (the report's utilization, under the robot's name)."""
-    return row["utilization"].get(row["robot"], {}).get("busy")
+    return (row["utilization"] or {}).get(row["robot"], {}).get("busy")
 
 
 def _figure(row: dict[str, Any], key: str) -> float | None:
@@ -245,67 +297,9 @@ def _figure(row: dict[str, Any], key: str) -> float | None:
 
 
 def picture(result: dict[str, Any], path: Path) -> None:
-    """Cycle time and throughput against the first key (one line per value of the second key;
-    the spread over the seeds as error bars), or per seed when nothing was set."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4))
-    keys = result["keys"]
-    rows = summary_rows(result)
-    if not keys:
-        pts = result["points"]
-        xs = [str(r["seed"]) for r in pts]
-        ax.bar(xs, [_figure(r, "cycle_time_s") or 0.0 for r in pts])
-        bx.bar(xs, [_figure(r, "throughput_per_hour") or 0.0 for r in pts])
-        for a in (ax, bx):
-            a.set_xlabel("seed")
-    elif any(k not in r["set"] for r in rows for k in keys):
-        _point_bars(ax, bx, rows)   # points that set different keys: one bar each
-    else:
-        first = keys[0]
-        lines: dict[str, tuple[list, list[dict[str, Any]]]] = {}
-        for r in rows:
-            rest = [(k, v) for k, v in r["set"].items() if k != first]
-            lines.setdefault(_key(rest), (rest, []))[1].append(r)
-        numeric = all(isinstance(r["set"][first], (int, float))
-                      and not isinstance(r["set"][first], bool) for r in rows)
-        for rest, rs in lines.values():
-            label = ", ".join(f"{k}={_text(v)}" for k, v in rest) or None
-            xs = [r["set"][first] if numeric else _text(r["set"][first]) for r in rs]
-            for a, key in ((ax, "cycle_time_s"), (bx, "throughput_per_hour")):
-                ys = [r[key] if r[key] is not None else math.nan for r in rs]
-                err = [[y - (r[f"{key}_range"] or (y, y))[0] for y, r in zip(ys, rs)],
-                       [(r[f"{key}_range"] or (y, y))[1] - y for y, r in zip(ys, rs)]]
-                a.errorbar(xs, ys, yerr=err, marker="o", capsize=3, label=label)
-        for a in (ax, bx):
-            a.set_xlabel(first)
-            if len(lines) > 1:
-                a.legend(fontsize=8)
-    ax.set_ylabel("cycle time, s")
-    bx.set_ylabel("parts per hour")
-    ax.set_title(f"{result['scenario']}: cycle time")
-    bx.set_title("throughput")
-    n_seeds = len(result["seeds"])
-    spread = "; bars: range over the seeds" if n_seeds > 1 else ""
-    fig.suptitle(f"sweep of {len(result['points'])} runs ({n_seeds} seed{'s' * (n_seeds > 1)} "
-                 f"per point{spread})", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-
-
-def _point_bars(ax: Any, bx: Any, rows: list[dict[str, Any]]) -> None:
-    """A bar per point (its mean over the seeds, the range as error bars), labelled by its set."""
-    labels = ["\n".join(f"{k}={_text(v)}" for k, v in r["set"].items()) or "as in the file"
-              for r in rows]
-    for a, key in ((ax, "cycle_time_s"), (bx, "throughput_per_hour")):
-        ys = [r[key] if r[key] is not None else 0.0 for r in rows]
-        err = [[y - (r[f"{key}_range"] or (y, y))[0] for y, r in zip(ys, rows)],
-               [(r[f"{key}_range"] or (y, y))[1] - y for y, r in zip(ys, rows)]]
-        a.bar(range(len(rows)), ys, yerr=err, capsize=3)
-        a.set_xticks(range(len(rows)), labels, fontsize=6)
-        a.set_xlabel("point")
+    """Cycle time and throughput against the first key, drawn to a PNG (cell.sweep_picture)."""
+    from cell.sweep_picture import draw_sweep
+    draw_sweep(result, path)
 
 
 def write_json(result: dict[str, Any], path: str) -> None:
@@ -323,12 +317,20 @@ def csv_rows(result: dict[str, Any]) -> list[dict[str, Any]]:
     """The sweep's points as rows for a CSV table: index, the keys set, seed, the figures,
     utilization and waits (dotted columns, cell.csv_table)."""
     rows = []
+    ran = next((r for r in result["points"] if not r.get("error")), None)
     for r in result["points"]:
         row: dict[str, Any] = {"index": r["index"]}
         row.update({k: r["set"].get(k) for k in result["keys"]})
+        if r.get("error") and ran is not None:   # a failed point: the columns of a run, empty
+            r = {**_blank(ran), **{k: r[k] for k in ("seed", "robot", "error")}}
         row.update({k: v for k, v in r.items() if k not in ("index", "set")})
         rows.append(row)
     return rows
+
+
+def _blank(x: Any) -> Any:
+    """`x` with every value None, its dicts kept as dicts (a failed row's CSV columns)."""
+    return {k: _blank(v) for k, v in x.items()} if isinstance(x, dict) else None
 
 
 def _jsonable(x: Any) -> Any:

@@ -1,6 +1,7 @@
 """Runs on Ray (cell.backend, `--backend ray`): a sweep and a comparison give, point by point,
-the JSON of the local process pool apart from wall times; a bad point on Ray is the same one
-line; without Ray the flag says how to install it. One local Ray (two CPUs) serves the module.
+the JSON of the local process pool apart from wall times; a journal resumes on Ray; a bad point
+on Ray is the same one line; without Ray the flag says how to install it. One local Ray (two
+CPUs) serves the module.
 """
 
 from __future__ import annotations
@@ -64,8 +65,25 @@ def test_compare_on_ray_is_the_local_comparison(local_ray) -> None:
     assert _strip(on_ray) == _strip(on_pool)
 
 
+def test_a_journal_resumes_on_ray_as_locally(local_ray, tmp_path: Path) -> None:
+    """A sweep's journal cut after two points (made on the local pool) resumes on Ray: only the
+    two missing points run, and the rows are the local sweep's."""
+    sets, seeds = [("machine.machining_time_s", [4.0, 8.0])], [1, 2]
+    journal = tmp_path / "sweep.jsonl"
+    whole = sweep.sweep("robot_centred", sets, seeds, parts=PARTS, workers=2, journal=journal)
+    lines = journal.read_bytes().splitlines(keepends=True)
+    journal.write_bytes(b"".join(lines[:3]))
+    finished: list[tuple[int, int]] = []
+    res = sweep.sweep("robot_centred", sets, seeds, parts=PARTS, workers=2, backend="ray",
+                      journal=journal, on_point=lambda done, total: finished.append((done, total)))
+    assert finished == [(2, 4), (3, 4), (4, 4)]
+    assert len(journal.read_bytes().splitlines()) == 5
+    assert _strip(res["points"]) == _strip(whole["points"])
+
+
 def test_cli_on_ray_and_a_bad_point_is_one_line(local_ray, capsys) -> None:
-    """A point the robot cannot reach fails in its Ray task: the same one line as locally."""
+    """A point the robot cannot reach fails in its Ray task and the sweep goes on: the same one
+    line as locally, exit 2."""
     rc = main(["sweep", "--set", "conveyor.pick_xyz=[0.62, 0, 0],[1.9, 0, 0]", "--duration",
                "0.5", "--backend", "ray", "--quiet"])
     line = one_line_error(capsys, rc)

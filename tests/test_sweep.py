@@ -169,8 +169,8 @@ def test_list_values_sweep_to_a_picture(tmp_path: Path) -> None:
 
 
 def test_a_point_out_of_reach_names_itself(capsys) -> None:
-    """A value the loader accepts but the robot cannot reach fails at that point's build: one
-    line naming the point, its value, the file and the key; exit 2."""
+    """A value the loader accepts but the robot cannot reach fails at that point's build, the
+    other point runs: one line naming the point, its value, the file and the key; exit 2."""
     assert main(["sweep", "--set", "conveyor.pick_xyz=[0.62, 0, 0],[1.9, 0, 0]", "--duration",
                  "1", "--workers", "2", "--quiet"]) == 2
     err = capsys.readouterr().err
