@@ -4,14 +4,16 @@
 results as they finish (in whatever order the workers finish them; the callers sort). `fn` must
 be a module-level function so a worker can import it by name.
 
-- `local`: `workers` processes of `multiprocessing` (fork where the platform has it, so the
-  workers start with the modules the parent imported at no cost), or the calling process alone
-  with one worker.
+- `local`: `workers` processes of a `concurrent.futures` pool (fork where the platform has it,
+  so the workers start with the modules the parent imported at no cost), or the calling process
+  alone with one worker. A worker that dies (killed by the system for memory, a crash) is
+  `WorkerLost`, one line, not a pool waiting for ever on a task nobody runs.
 - `ray`: one Ray task per call. With `address` it joins a running cluster (`ray start --head`
   on one machine, `ray start --address=...` on the others; every node needs workcell installed);
   without, it starts a local Ray with `workers` CPUs and no dashboard, and stops it afterwards. A
-  Ray already started in this process (`ray.init` by the caller) is used as it is. Ray is an
-  optional dependency: `pip install -e '.[ray]'`.
+  Ray already started in this process (`ray.init` by the caller) is used as it is. A task whose
+  worker or node died after Ray's own retries is `WorkerLost` too. Ray is an optional
+  dependency: `pip install -e '.[ray]'`.
 
 Each call builds its own model from its scenario, so nothing is shared between runs and both
 backends give the same result for the same task.
@@ -19,8 +21,10 @@ backends give the same result for the same task.
 
 from __future__ import annotations
 
+import concurrent.futures as cf
 import multiprocessing as mp
 import socket
+from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Callable, Iterator, Sequence
 
 from cell.errors import CellError, ScenarioError
@@ -33,6 +37,13 @@ RAY_OBJECT_STORE_BYTES = 150 * 1024 * 1024
 # How long to try a TCP connection to --address before saying it cannot be reached, s (Ray's own
 # client keeps retrying for minutes).
 CONNECT_TIMEOUT_S = 5.0
+# How long to wait for a worker process told to stop (SIGTERM) to exit, s.
+WORKER_JOIN_TIMEOUT_S = 5.0
+
+
+class WorkerLost(CellError):
+    """A worker died while running a task (killed by the system, e.g. out of memory, or crashed):
+    the tasks not finished have no result."""
 
 
 def check_backend(backend: str, address: str | None) -> None:
@@ -77,8 +88,26 @@ def _local_map(fn: Callable[[Any], Any], tasks: Sequence[Any], workers: int) -> 
             yield fn(t)
         return
     ctx = mp.get_context("fork" if "fork" in mp.get_all_start_methods() else "spawn")
-    with ctx.Pool(workers) as pool:
-        yield from pool.imap_unordered(fn, tasks)
+    pool = cf.ProcessPoolExecutor(workers, mp_context=ctx)
+    futures = [pool.submit(fn, t) for t in tasks]
+    try:
+        for done, future in enumerate(cf.as_completed(futures)):
+            try:
+                result = future.result()
+            except BrokenProcessPool:
+                raise WorkerLost(f"a worker process died (killed by the system, e.g. out of "
+                                 f"memory, or crashed) with {len(tasks) - done} of {len(tasks)} "
+                                 "runs unfinished") from None
+            yield result
+    except BaseException:   # also Ctrl-C, or a caller that stops early: no worker goes on
+        pool.shutdown(wait=False, cancel_futures=True)
+        procs = list((getattr(pool, "_processes", None) or {}).values())
+        for proc in procs:
+            proc.terminate()
+        for proc in procs:
+            proc.join(WORKER_JOIN_TIMEOUT_S)
+        raise
+    pool.shutdown(wait=True)
 
 
 def _ray_map(fn: Callable[[Any], Any], tasks: Sequence[Any], workers: int,
@@ -88,6 +117,7 @@ def _ray_map(fn: Callable[[Any], Any], tasks: Sequence[Any], workers: int,
     if not ray.is_initialized():
         _ray_init(ray, workers, address)
         started = True
+    pending: list[Any] = []
     try:
         remote = ray.remote(num_cpus=1)(fn)
         pending = [remote.remote(t) for t in tasks]
@@ -97,6 +127,9 @@ def _ray_map(fn: Callable[[Any], Any], tasks: Sequence[Any], workers: int,
     finally:
         if started:
             ray.shutdown()
+        else:   # a cluster's or the caller's Ray: leave no task of ours running on it
+            for ref in pending:
+                ray.cancel(ref, force=True)
 
 
 def _ray_init(ray: Any, workers: int, address: str | None) -> None:
@@ -141,3 +174,6 @@ def _ray_result(ray: Any, ref: Any) -> Any:
         if isinstance(cause, CellError):
             raise type(cause)(str(cause)) from None
         raise
+    except ray.exceptions.RayError as exc:   # the worker or its node died, not the task's code
+        first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        raise WorkerLost(f"a Ray worker died ({type(exc).__name__}: {first})") from None

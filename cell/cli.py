@@ -303,7 +303,7 @@ class _Progress:
 
 def _sweep(args: argparse.Namespace) -> int:
     from cell import sweep
-    from cell.backend import check_backend
+    from cell.backend import WorkerLost, check_backend
     from cell.csv_table import write_csv
     from cell.scenario import load
     from cell.sweep_file import SweepFile, read_sweep_file
@@ -330,6 +330,11 @@ def _sweep(args: argparse.Namespace) -> int:
                 print(f"workcell: interrupted; the finished points are in {args.journal}: "
                       "run the same command again to resume", file=sys.stderr)
                 return 130
+            raise
+        except WorkerLost as exc:
+            if args.journal:
+                raise WorkerLost(f"{exc}; the finished points are in {args.journal}: run the "
+                                 "same command again to resume") from None
             raise
     if args.json == "-":
         sweep.write_json(result, "-")

@@ -15,12 +15,13 @@ written and synced (`os.fsync`) before the next. Opening the journal of the same
 gives back its rows (those points are not run again); a journal of another sweep is one line
 saying what differs. A last line cut off while being written is dropped (the file is cut back
 to the line before, so appends start clean); any other bad line is one line naming the file and
-its line number. The file is locked (`flock`) while a sweep writes it, so two sweeps never
+its line number. The file is locked (`lockf`) while a sweep writes it, so two sweeps never
 append to one journal.
 """
 
 from __future__ import annotations
 
+import errno
 import hashlib
 import json
 import os
@@ -262,11 +263,15 @@ def _wrong(row: Any, expected: Sequence[tuple[dict[str, Any], int]], row_keys: S
 
 
 def _lock(fd: int, path: Path) -> None:
+    """A POSIX record lock (`lockf`), the process's own: worker processes forked while the
+    journal is open do not hold it, so one that outlives the sweep does not lock its resume."""
     if fcntl is None:
         return
     try:
-        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-    except BlockingIOError:
+        fcntl.lockf(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError as exc:
+        if exc.errno not in (errno.EACCES, errno.EAGAIN):
+            raise CellError(f"{path}: cannot lock the journal: {exc.strerror}") from None
         raise CellError(f"{path}: journal in use by another sweep running now; wait for it to "
                         "finish or use a new --journal path") from None
 

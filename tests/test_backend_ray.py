@@ -81,6 +81,18 @@ def test_a_journal_resumes_on_ray_as_locally(local_ray, tmp_path: Path) -> None:
     assert _strip(res["points"]) == _strip(whole["points"])
 
 
+def test_a_ray_worker_that_dies_is_one_line(local_ray) -> None:
+    """A task whose worker process dies (after Ray's own retries) is WorkerLost, one line."""
+    def dies_at_one(task: int) -> int:
+        import os
+        if task == 1:
+            os._exit(1)
+        return task
+
+    with pytest.raises(backend.WorkerLost, match=r"^a Ray worker died \(WorkerCrashedError: "):
+        list(backend.run_tasks(dies_at_one, [0, 1], 2, backend="ray"))
+
+
 def test_cli_on_ray_and_a_bad_point_is_one_line(local_ray, capsys) -> None:
     """A point the robot cannot reach fails in its Ray task and the sweep goes on: the same one
     line as locally, exit 2."""

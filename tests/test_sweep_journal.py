@@ -5,9 +5,12 @@ with its error while the others run as single runs do, exit 2 after every output
 
 from __future__ import annotations
 
-import fcntl
 import io
 import json
+import os
+import signal
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -82,7 +85,7 @@ def test_a_sweep_cut_after_k_points_runs_only_the_rest(reference, kept: int,
 
 
 def test_an_interrupted_sweep_keeps_its_finished_points(reference, tmp_path: Path,
-                                                        monkeypatch) -> None:
+                                                        monkeypatch, capsys) -> None:
     """Ctrl-C during the third point (one worker: the runs are in this process): the journal
     holds the two finished; the same sweep again runs the other two."""
     lines, whole = reference
@@ -97,13 +100,44 @@ def test_an_interrupted_sweep_keeps_its_finished_points(reference, tmp_path: Pat
         return real(*args)
 
     monkeypatch.setattr(sweep, "run_point", stopped_at_third)
-    with pytest.raises(KeyboardInterrupt):
-        _run(journal)
+    assert main([*ARGV, "--journal", str(journal)]) == 130
+    assert capsys.readouterr().err == (f"workcell: interrupted; the finished points are in "
+                                       f"{journal}: run the same command again to resume\n")
     monkeypatch.setattr(sweep, "run_point", real)
     assert len(journal.read_bytes().splitlines()) == 1 + 2
     done: list[tuple[int, int]] = []
     res = _run(journal, done)
     assert done == [(2, 4), (3, 4), (4, 4)]
+    assert _strip(_json_of(res, tmp_path / "resumed.json")) == whole
+
+
+def test_a_worker_killed_mid_sweep_is_one_line_and_the_journal_resumes(
+        reference, tmp_path: Path, monkeypatch, capsys) -> None:
+    """The last point's worker is killed as the kernel's out-of-memory killer kills (SIGKILL):
+    one line saying so and where the finished points are, not a pool waiting for ever; the
+    same sweep again runs the points missing from the journal."""
+    lines, whole = reference
+    parent, real = os.getpid(), sweep.run_point
+
+    def killed_at_last(scenario, point, *rest):
+        if point.index == 3 and os.getpid() != parent:
+            os.kill(os.getpid(), signal.SIGKILL)
+        return real(scenario, point, *rest)
+
+    monkeypatch.setattr(sweep, "run_point", killed_at_last)   # the forked workers inherit it
+    journal = tmp_path / "killed.jsonl"
+    argv = [*ARGV, "--journal", str(journal)]
+    argv[argv.index("--workers") + 1] = "2"
+    line = one_line_error(capsys, main(argv))
+    assert line.startswith("workcell: a worker process died (killed by the system")
+    assert line.endswith(f"the finished points are in {journal}: run the same command again "
+                         "to resume")
+    monkeypatch.setattr(sweep, "run_point", real)
+    saved = len(journal.read_bytes().splitlines()) - 1
+    assert saved < 4
+    done: list[tuple[int, int]] = []
+    res = _run(journal, done)
+    assert [d for d, _ in done] == ([saved] if saved else []) + list(range(saved + 1, 5))
     assert _strip(_json_of(res, tmp_path / "resumed.json")) == whole
 
 
@@ -204,13 +238,21 @@ def test_a_file_that_is_no_journal_is_left_alone(tmp_path: Path, capsys) -> None
 
 
 def test_a_journal_in_use_by_another_sweep_is_refused(reference, tmp_path: Path) -> None:
+    """Another process holds the journal's lock (as a sweep running with it does)."""
     lines, _ = reference
     journal = tmp_path / "busy.jsonl"
     journal.write_bytes(b"".join(lines[:2]))
-    with open(journal, "rb") as other:
-        fcntl.flock(other.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+    holder = subprocess.Popen(
+        [sys.executable, "-c", "import fcntl, sys, time; f = open(sys.argv[1], 'r+b'); "
+         "fcntl.lockf(f, fcntl.LOCK_EX); print('locked', flush=True); time.sleep(60)",
+         str(journal)], stdout=subprocess.PIPE, text=True)
+    try:
+        assert holder.stdout.readline() == "locked\n"
         with pytest.raises(CellError, match=r"busy.jsonl: journal in use by another sweep"):
             _run(journal)
+    finally:
+        holder.kill()
+        holder.wait()
     assert journal.read_bytes() == b"".join(lines[:2])
 
 
