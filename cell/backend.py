@@ -100,8 +100,8 @@ def _local_map(fn: Callable[[Any], Any], tasks: Sequence[Any], workers: int) -> 
                                  "runs unfinished") from None
             yield result
     except BaseException:   # also Ctrl-C, or a caller that stops early: no worker goes on
+        procs = list((getattr(pool, "_processes", None) or {}).values())   # shutdown drops it
         pool.shutdown(wait=False, cancel_futures=True)
-        procs = list((getattr(pool, "_processes", None) or {}).values())
         for proc in procs:
             proc.terminate()
         for proc in procs:

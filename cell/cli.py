@@ -13,6 +13,8 @@ import os
 import sys
 from pathlib import Path
 
+from cell.batch_console import Progress as _Progress
+from cell.batch_console import terminate_as_interrupt
 from cell.errors import CellError
 
 EXIT_BAD_INPUT = 2
@@ -261,46 +263,6 @@ def _run(args: argparse.Namespace) -> int:
     return 0
 
 
-# Rich's window for the speed behind the time remaining, s: the whole night, so the estimate is
-# the mean over every point finished since the start, not over the last half minute's few.
-PROGRESS_SPEED_WINDOW_S = 24 * 3600.0
-
-
-class _Progress:
-    """A rich progress bar of finished runs on a terminal's stderr (nothing otherwise): runs
-    done / total, elapsed and estimated remaining time. `console`: draw there, terminal or not."""
-
-    def __init__(self, label: str, quiet: bool, console: object | None = None) -> None:
-        self.bar = None
-        self.resumed = False
-        if not quiet and (console is not None or sys.stderr.isatty()):
-            from rich.progress import (BarColumn, MofNCompleteColumn, Progress, TextColumn,
-                                       TimeElapsedColumn, TimeRemainingColumn)
-            self.bar = Progress(TextColumn("{task.description}"), BarColumn(),
-                                MofNCompleteColumn(), TimeElapsedColumn(), TextColumn("eta"),
-                                TimeRemainingColumn(), transient=True, console=console,
-                                speed_estimate_period=PROGRESS_SPEED_WINDOW_S)
-            self.task = self.bar.add_task(label, total=None)
-
-    def __enter__(self) -> "_Progress":
-        if self.bar is not None:
-            self.bar.start()
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        if self.bar is not None:
-            self.bar.stop()
-
-    def done(self, done: int, total: int) -> None:
-        if self.bar is not None:
-            self.bar.update(self.task, completed=done, total=total)
-
-    def resume(self, done: int, total: int) -> None:
-        """Points done before this run (a journal's): done, but no part of the speed."""
-        if self.bar is not None:
-            self.bar.reset(self.task, total=total, completed=done)
-
-
 def _sweep(args: argparse.Namespace) -> int:
     from cell import sweep
     from cell.backend import WorkerLost, check_backend
@@ -321,10 +283,12 @@ def _sweep(args: argparse.Namespace) -> int:
             bar.resume(done, total)
             print(f"resumed {done} of {total} points from {args.journal}", file=sys.stderr)
         try:
-            result = sweep.sweep(sf.scenario, sets, seeds, parts=parts, duration_s=duration,
-                                 workers=args.workers, on_point=bar.done, points=sf.points,
-                                 backend=args.backend, address=args.address, file=args.file,
-                                 journal=args.journal, on_resume=resumed)
+            with terminate_as_interrupt():
+                result = sweep.sweep(sf.scenario, sets, seeds, parts=parts,
+                                     duration_s=duration, workers=args.workers,
+                                     on_point=bar.done, points=sf.points, backend=args.backend,
+                                     address=args.address, file=args.file,
+                                     journal=args.journal, on_resume=resumed)
         except KeyboardInterrupt:
             if args.journal:
                 print(f"workcell: interrupted; the finished points are in {args.journal}: "

@@ -7,16 +7,20 @@ from __future__ import annotations
 
 import io
 import json
+import multiprocessing as mp
 import os
 import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
 
-from cell import sweep
-from cell.cli import _Progress, main
+import cell
+from cell import backend, sweep
+from cell.batch_console import Progress
+from cell.cli import main
 from cell.errors import CellError
 from cell.runner import run_scenario
 from cell.scenario import SCENARIOS_DIR
@@ -139,6 +143,43 @@ def test_a_worker_killed_mid_sweep_is_one_line_and_the_journal_resumes(
     res = _run(journal, done)
     assert [d for d, _ in done] == ([saved] if saved else []) + list(range(saved + 1, 5))
     assert _strip(_json_of(res, tmp_path / "resumed.json")) == whole
+
+
+def test_a_sweep_stopped_by_sigterm_says_how_to_resume(tmp_path: Path) -> None:
+    """`kill` (or a batch system's time limit) stops the sweep as Ctrl-C does: exit 130, one
+    line naming the journal, which holds the finished points."""
+    journal = tmp_path / "term.jsonl"
+    argv = [*ARGV, "--journal", str(journal)]
+    argv[argv.index("--duration") + 1] = "60"   # points long enough to stop one mid-run
+    argv[argv.index("--workers") + 1] = "2"
+    env = {**os.environ, "PYTHONPATH": str(Path(cell.__file__).resolve().parents[1])}
+    proc = subprocess.Popen([sys.executable, "-m", "cell", *argv], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, text=True, env=env)
+    try:
+        while proc.poll() is None and (not journal.exists()
+                                       or len(journal.read_bytes().splitlines()) < 2):
+            time.sleep(0.05)
+        proc.send_signal(signal.SIGTERM)
+        err = proc.communicate(timeout=300)[1]
+    finally:
+        proc.kill()
+        proc.wait()
+    assert proc.returncode == 130, err
+    assert err == (f"workcell: interrupted; the finished points are in {journal}: run the same "
+                   "command again to resume\n")
+    rows = [json.loads(x) for x in journal.read_bytes().splitlines()[1:]]
+    assert 1 <= len(rows) < 4 and all(r["error"] is None for r in rows)
+
+
+def test_a_batch_stopped_early_stops_its_workers() -> None:
+    """The local pool's generator closed after the first result (as Ctrl-C or SIGTERM in the
+    sweep closes it): the workers busy with the other tasks are stopped, not left running."""
+    before = set(mp.active_children())
+    runs = backend.run_tasks(time.sleep, [0.0, 60.0, 60.0], 2)
+    assert next(runs) is None
+    assert len(set(mp.active_children()) - before) == 2
+    runs.close()
+    assert set(mp.active_children()) - before == set()
 
 
 @pytest.mark.parametrize("tail, run_again", [
@@ -312,7 +353,7 @@ def test_a_bug_in_a_point_still_propagates(tmp_path: Path, monkeypatch) -> None:
 def test_the_progress_bar_shows_done_total_elapsed_and_remaining() -> None:
     from rich.console import Console
     console = Console(file=io.StringIO(), force_terminal=True, width=120)
-    with _Progress("sweep", False, console) as bar:
+    with Progress("sweep", False, console) as bar:
         bar.resume(1, 4)
         bar.done(2, 4)
         task = bar.bar.tasks[0]
