@@ -263,6 +263,17 @@ def _run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _check_journal_path(args: argparse.Namespace) -> None:
+    """--journal names a file of its own, not one of the outputs (which would overwrite it)."""
+    if not args.journal:
+        return
+    for flag, out in (("--json", args.json), ("--csv", args.csv), ("--png", args.png),
+                      ("--file", args.file)):
+        if out and out != "-" and os.path.abspath(out) == os.path.abspath(args.journal):
+            raise CellError(f"--journal {args.journal}: the same file as {flag}; expected a "
+                            "file of its own (e.g. sweep.jsonl)")
+
+
 def _sweep(args: argparse.Namespace) -> int:
     from cell import sweep
     from cell.backend import WorkerLost, check_backend
@@ -271,6 +282,7 @@ def _sweep(args: argparse.Namespace) -> int:
     from cell.sweep_file import SweepFile, read_sweep_file
     _check_run_values(args.parts, args.duration, None)
     check_backend(args.backend, args.address)
+    _check_journal_path(args)
     sf = (read_sweep_file(args.file, args.scenario) if args.file
           else SweepFile(scenario=args.scenario))
     parts = args.parts if args.parts is not None else sf.parts

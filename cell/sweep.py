@@ -207,7 +207,7 @@ def sweep(scenario: str | None, sets: list[tuple[str, list[Any]]], seeds: list[i
     grid_points = grid(sets, seeds, points)
     check_points(scenario, grid_points)
     name = load(scenario).name
-    head = sweep_journal.header(
+    head = None if journal is None else sweep_journal.header(
         version=__version__, scenario=name, scenario_file=resolve_path(scenario), grid=sets,
         points=points or [], seeds=seeds, parts=parts, duration_s=duration_s, file=file)
     expected = [(json.loads(json.dumps(dict(p.values))), p.seed) for p in grid_points]

@@ -122,7 +122,9 @@ def _hash(h: Any) -> str:
 
 
 def _or_scenario(x: Any, unit: str = "") -> str:
-    return "as in the scenario" if x is None else f"{x:g}{unit}" if isinstance(x, float) else f"{x}{unit}"
+    if x is None:
+        return "as in the scenario"
+    return f"{x:g}{unit}" if isinstance(x, float) else f"{x}{unit}"
 
 
 class Journal:
@@ -156,15 +158,16 @@ class Journal:
         self.close()
 
 
-def open_journal(path: str | Path | None, head: dict[str, Any],
+def open_journal(path: str | Path | None, head: dict[str, Any] | None,
                  expected: Sequence[tuple[dict[str, Any], int]],
                  row_keys: Sequence[str]) -> Journal:
-    """The journal at `path` for the sweep `head` names, made with its header if new or empty.
+    """The journal at `path` for the sweep `head` names, made with its header if new or empty
+    (none, with no path).
 
     `expected[i]` is point i's values and seed; `row_keys` the keys every row has. CellError,
     before anything is written, for a journal of another sweep, a bad line, or one in use.
     """
-    if path is None:
+    if path is None or head is None:
         return Journal(None, {}, None)
     path = Path(path)
     try:

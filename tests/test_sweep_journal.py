@@ -5,6 +5,7 @@ with its error while the others run as single runs do, exit 2 after every output
 
 from __future__ import annotations
 
+import csv
 import io
 import json
 import multiprocessing as mp
@@ -203,6 +204,17 @@ def test_a_last_line_cut_mid_write_is_run_again(reference, tail: str, run_again:
     assert _strip(_json_of(res, tmp_path / "resumed.json")) == whole
 
 
+def test_a_header_cut_mid_write_starts_the_journal_again(reference, tmp_path: Path) -> None:
+    lines, whole = reference
+    journal = tmp_path / "torn_header.jsonl"
+    journal.write_bytes(lines[0][:40])
+    done: list[tuple[int, int]] = []
+    res = _run(journal, done)
+    assert done == [(1, 4), (2, 4), (3, 4), (4, 4)]   # nothing resumed
+    assert journal.read_bytes().splitlines(keepends=True)[0] == lines[0]
+    assert _strip(_json_of(res, tmp_path / "r.json")) == whole
+
+
 def test_cli_resume_says_how_many_and_writes_the_whole_json(reference, tmp_path: Path,
                                                             capsys) -> None:
     lines, whole = reference
@@ -278,6 +290,15 @@ def test_a_file_that_is_no_journal_is_left_alone(tmp_path: Path, capsys) -> None
     assert other.read_text() == '{\n  "scenario": "robot_centred"\n}\n'
 
 
+@pytest.mark.parametrize("flag", ["--json", "--csv", "--png"])
+def test_a_journal_that_is_an_output_file_is_refused(flag: str, tmp_path: Path, capsys) -> None:
+    same = tmp_path / "sweep.out"
+    line = one_line_error(capsys, main([*ARGV, "--journal", str(same), flag, str(same)]))
+    assert line == (f"workcell: --journal {same}: the same file as {flag}; expected a file of "
+                    "its own (e.g. sweep.jsonl)")
+    assert not same.exists()
+
+
 def test_a_journal_in_use_by_another_sweep_is_refused(reference, tmp_path: Path) -> None:
     """Another process holds the journal's lock (as a sweep running with it does)."""
     lines, _ = reference
@@ -327,7 +348,6 @@ def test_a_failing_point_is_a_row_and_the_others_run(tmp_path: Path, capsys) -> 
             if key not in TIMING:
                 assert p[key] == report[key], key
         assert p["utilization"] == report["utilization"]
-    import csv
     with open(csv_path, newline="") as fh:
         rows = list(csv.DictReader(fh))
     assert [r["error"] for r in rows] == ["", "", str(single.value), str(single.value)]
@@ -338,7 +358,8 @@ def test_a_failing_point_is_a_row_and_the_others_run(tmp_path: Path, capsys) -> 
     assert main([*argv[:argv.index("--json") + 1], str(again), "--journal", str(journal),
                  "--quiet"]) == 2
     err = capsys.readouterr().err.splitlines()
-    assert err[0] == f"resumed 4 of 4 points from {journal}" and err[1:] == captured.err.splitlines()
+    assert err[0] == f"resumed 4 of 4 points from {journal}"
+    assert err[1:] == captured.err.splitlines()
     assert _strip(json.loads(again.read_text())) == _strip(json.loads(out.read_text()))
 
 
