@@ -13,6 +13,8 @@ import os
 import sys
 from pathlib import Path
 
+from cell.batch_console import Progress as _Progress
+from cell.batch_console import terminate_as_interrupt
 from cell.errors import CellError
 
 EXIT_BAD_INPUT = 2
@@ -59,6 +61,10 @@ def _parser() -> argparse.ArgumentParser:
     sw.add_argument("--json", metavar="PATH|-", help="write the results as JSON ('-' for stdout)")
     sw.add_argument("--png", metavar="PATH", help="draw cycle time and throughput to a PNG")
     sw.add_argument("--csv", metavar="PATH|-", help="write the results as CSV, a row per point")
+    sw.add_argument("--journal", metavar="PATH", help="append each point to PATH (JSON lines) "
+                    "as it finishes; the same command run again with the same PATH resumes, "
+                    "running only the points missing from it. Failed points are in it too and "
+                    "are not run again: fix the grid and start a new journal for them")
     _backend_flags(sw)
     sw.add_argument("--quiet", action="store_true", help="no progress bar")
 
@@ -257,38 +263,26 @@ def _run(args: argparse.Namespace) -> int:
     return 0
 
 
-class _Progress:
-    """A rich progress bar of finished runs on a terminal's stderr (nothing otherwise)."""
-
-    def __init__(self, label: str, quiet: bool) -> None:
-        self.bar = None
-        if not quiet and sys.stderr.isatty():
-            from rich.progress import Progress
-            self.bar = Progress(transient=True)
-            self.task = self.bar.add_task(label, total=None)
-
-    def __enter__(self) -> "_Progress":
-        if self.bar is not None:
-            self.bar.start()
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        if self.bar is not None:
-            self.bar.stop()
-
-    def done(self, done: int, total: int) -> None:
-        if self.bar is not None:
-            self.bar.update(self.task, completed=done, total=total)
+def _check_journal_path(args: argparse.Namespace) -> None:
+    """--journal names a file of its own, not one of the outputs (which would overwrite it)."""
+    if not args.journal:
+        return
+    for flag, out in (("--json", args.json), ("--csv", args.csv), ("--png", args.png),
+                      ("--file", args.file)):
+        if out and out != "-" and os.path.abspath(out) == os.path.abspath(args.journal):
+            raise CellError(f"--journal {args.journal}: the same file as {flag}; expected a "
+                            "file of its own (e.g. sweep.jsonl)")
 
 
 def _sweep(args: argparse.Namespace) -> int:
     from cell import sweep
-    from cell.backend import check_backend
+    from cell.backend import WorkerLost, check_backend
     from cell.csv_table import write_csv
     from cell.scenario import load
     from cell.sweep_file import SweepFile, read_sweep_file
     _check_run_values(args.parts, args.duration, None)
     check_backend(args.backend, args.address)
+    _check_journal_path(args)
     sf = (read_sweep_file(args.file, args.scenario) if args.file
           else SweepFile(scenario=args.scenario))
     parts = args.parts if args.parts is not None else sf.parts
@@ -297,9 +291,27 @@ def _sweep(args: argparse.Namespace) -> int:
     seeds = (sweep.parse_seeds(args.seeds) if args.seeds else
              sf.seeds or [load(sf.scenario).run.seed])
     with _Progress("sweep", args.quiet) as bar:
-        result = sweep.sweep(sf.scenario, sets, seeds, parts=parts, duration_s=duration,
-                             workers=args.workers, on_point=bar.done, points=sf.points,
-                             backend=args.backend, address=args.address, file=args.file)
+        def resumed(done: int, total: int) -> None:
+            bar.resume(done, total)
+            print(f"resumed {done} of {total} points from {args.journal}", file=sys.stderr)
+        try:
+            with terminate_as_interrupt():
+                result = sweep.sweep(sf.scenario, sets, seeds, parts=parts,
+                                     duration_s=duration, workers=args.workers,
+                                     on_point=bar.done, points=sf.points, backend=args.backend,
+                                     address=args.address, file=args.file,
+                                     journal=args.journal, on_resume=resumed)
+        except KeyboardInterrupt:
+            if args.journal:
+                print(f"workcell: interrupted; the finished points are in {args.journal}: "
+                      "run the same command again to resume", file=sys.stderr)
+                return 130
+            raise
+        except WorkerLost as exc:
+            if args.journal:
+                raise WorkerLost(f"{exc}; the finished points are in {args.journal}: run the "
+                                 "same command again to resume") from None
+            raise
     if args.json == "-":
         sweep.write_json(result, "-")
     else:
@@ -310,7 +322,10 @@ def _sweep(args: argparse.Namespace) -> int:
         write_csv(sweep.csv_rows(result), args.csv)
     if args.png:
         sweep.picture(result, Path(args.png))
-    return 0
+    failed = sweep.failed_lines(result)
+    for line in failed:
+        print(f"workcell: {line}", file=sys.stderr)
+    return EXIT_BAD_INPUT if failed else 0
 
 
 def _compare(args: argparse.Namespace) -> int:
