@@ -36,7 +36,7 @@ import json
 import time
 from collections import defaultdict
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 import mujoco
 import numpy as np
@@ -124,13 +124,7 @@ def profile(scenario: str, sim_s: float) -> dict[str, Any]:
     def time_stages(p: str, nstep: int) -> None:
         """MuJoCo's own stage timers over this call, on a shadow copy (module docstring)."""
         mujoco.mj_copyData(shadow_t, m, d)
-        before = np.array([shadow_t.timer[i].duration for i in _STAGE_IDS])
-        mujoco.set_mjcb_time(time.process_time)
-        try:
-            mujoco.mj_step(m, shadow_t, nstep=nstep)
-        finally:
-            mujoco.set_mjcb_time(None)
-        stage_s[p] += np.array([shadow_t.timer[i].duration for i in _STAGE_IDS]) - before
+        stage_s[p] += timed_stages(m, shadow_t, nstep)
         stage_steps[p] += nstep
 
     def freed_geoms(p: str) -> list[int]:
@@ -257,16 +251,37 @@ def profile(scenario: str, sim_s: float) -> dict[str, Any]:
             "events": len(cell.events)}
 
 
-def main(argv: list[str] | None = None) -> dict[str, Any]:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def timed_stages(m: mujoco.MjModel, d: mujoco.MjData, nstep: int) -> np.ndarray:
+    """Step `d` nstep times with the process's CPU clock as MuJoCo's timer; the CPU seconds of
+    each of STAGES over those steps."""
+    before = np.array([d.timer[i].duration for i in _STAGE_IDS])
+    mujoco.set_mjcb_time(time.process_time)
+    try:
+        mujoco.mj_step(m, d, nstep=nstep)
+    finally:
+        mujoco.set_mjcb_time(None)
+    return np.array([d.timer[i].duration for i in _STAGE_IDS]) - before
+
+
+def study_main(argv: list[str] | None, doc: str, name: str,
+               measure: Callable[[str, float], dict[str, Any]],
+               report: Callable[[dict[str, Any]], None]) -> dict[str, Any]:
+    """The command line of a study of one cell over a slice (this one's and the robot twin's):
+    measure, write `results/<name>_<scenario>.json` (or --json), print the report."""
+    ap = argparse.ArgumentParser(description=doc.splitlines()[0])
     ap.add_argument("--scenario", default="robot_centred")
     ap.add_argument("--sim-s", type=float, default=600.0)
     ap.add_argument("--json", type=Path, default=None)
     args = ap.parse_args(argv)
-    r = profile(args.scenario, args.sim_s)
-    out = args.json or BENCH_DIR / "results" / f"physics_profile_{args.scenario}.json"
+    r = measure(args.scenario, args.sim_s)
+    out = args.json or BENCH_DIR / "results" / f"{name}_{args.scenario}.json"
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(r, indent=2))
+    report(r)
+    return r
+
+
+def print_profile(r: dict[str, Any]) -> None:
     print(f"{r['scenario']}: {r['sim_s']:.0f} s simulated, CPU {r['cpu_s']:.1f} s, physics "
           f"{100 * r['physics_share_cpu']:.0f} % of it; coasted {100 * r['coasted_fraction']:.0f} %; "
           f"Python {r['python_us_per_scan_cpu']:.0f} us per scan ({100 * r['python_share_cpu']:.0f} % "
@@ -289,7 +304,10 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     print("live contacts per stepped step, by geom-pair group:")
     for k, v in r["mean_contacts_by_pair"].items():
         print(f"  {k:20s} {v:5.2f}")
-    return r
+
+
+def main(argv: list[str] | None = None) -> dict[str, Any]:
+    return study_main(argv, __doc__, "physics_profile", profile, print_profile)
 
 
 if __name__ == "__main__":

@@ -27,16 +27,13 @@ timed at every call. Nothing here asserts on wall time.
 
 from __future__ import annotations
 
-import argparse
-import json
 import time
 from collections import defaultdict
-from pathlib import Path
 from typing import Any
 
 import mujoco
 import numpy as np
-from physics_profile import PHASES, STAGES
+from physics_profile import PHASES, STAGES, study_main, timed_stages
 from robot_twin_clear import Clearance
 from robot_twin_model import RobotTwin
 from robot_twin_report import print_report, verdict
@@ -46,8 +43,6 @@ from cell.scenario import load
 from cell.sim.quiescence import STILL_ACC_TOL, STILL_VEL_TOL
 from cell.sim.twin import TreeTwin
 
-BENCH_DIR = Path(__file__).resolve().parent
-_STAGE_IDS = [int(mujoco.mjtTimer.__members__[k]) for k in STAGES]
 SAMPLE_EVERY = 7          # every 7th eligible call is replayed on shadow copies (cost, exactness)
 EXACT_TOL = 1e-10         # agreement "to rounding", in the state's units (rad, m, rad/s, m/s)
 
@@ -199,13 +194,7 @@ def measure(scenario: str, sim_s: float) -> dict[str, Any]:
         # MuJoCo's stage timers of one more call of each (the process's CPU clock as mjcb_time).
         mujoco.mj_copyData(v.timed, tw.model, td)
         for who, model, data in (("cell", m, shadow), ("twin", tw.model, v.timed)):
-            before = np.array([data.timer[i].duration for i in _STAGE_IDS])
-            mujoco.set_mjcb_time(time.process_time)
-            try:
-                mujoco.mj_step(model, data, nstep=nstep)
-            finally:
-                mujoco.set_mjcb_time(None)
-            stages[f"{p}_{who}"] += np.array([data.timer[i].duration for i in _STAGE_IDS]) - before
+            stages[f"{p}_{who}"] += timed_stages(model, data, nstep)
 
     def close_stretch() -> None:
         if open_stretch:
@@ -307,17 +296,7 @@ def measure(scenario: str, sim_s: float) -> dict[str, Any]:
 
 
 def main(argv: list[str] | None = None) -> dict[str, Any]:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--scenario", default="robot_centred")
-    ap.add_argument("--sim-s", type=float, default=600.0)
-    ap.add_argument("--json", type=Path, default=None)
-    args = ap.parse_args(argv)
-    r = measure(args.scenario, args.sim_s)
-    out = args.json or BENCH_DIR / "results" / f"robot_twin_{args.scenario}.json"
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(json.dumps(r, indent=2))
-    print_report(r)
-    return r
+    return study_main(argv, __doc__, "robot_twin", measure, print_report)
 
 
 if __name__ == "__main__":
