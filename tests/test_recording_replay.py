@@ -146,8 +146,11 @@ def test_stopping_the_command_stops_the_viewer(rrd: Path, signum: int) -> None:
     port, grpc_port = free_port(), free_port()
     command = [sys.executable, "-m", "cell", "replay", str(rrd), "--web", "--port", str(port),
                "--grpc-port", str(grpc_port)]
+    # The command starts with the signal's default action, as from a shell, whatever this
+    # suite inherited (under `nohup` SIGHUP is ignored, and the command keeps an ignored one).
     proc = subprocess.Popen(command, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                            stderr=subprocess.PIPE)
+                            stderr=subprocess.PIPE,
+                            preexec_fn=lambda: signal.signal(signum, signal.SIG_DFL))
     try:
         deadline = time.monotonic() + LISTEN_TIMEOUT_S
         while not (port_in_use(port) and port_in_use(grpc_port)):
