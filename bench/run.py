@@ -8,7 +8,7 @@
 For the default scenario, the double-gripper one, the two-machine cell, the mobile cell
 (`mobile_rail`) and the in-line cells (`in_line_intermittent`, `in_line_continuous`,
 `in_line_nonsync`), in one process:
-- the real-time factor over a whole 8-hour shift (28,800 s simulated; 20-80 min of wall time
+- the real-time factor over a whole 8-hour shift (28,800 s simulated; 40 min to 4 hours of CPU
   each here, with a progress bar), or over a slice of `--slice-s` seconds extrapolated to the
   shift (`--quick`: 120 s slices and small sweeps, a check in a few minutes);
 - the Python cost per PLC scan (wall time of everything but mj_step, over the scans) and the

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import io
 import os
 import signal
@@ -162,9 +163,13 @@ def test_stopping_the_command_stops_the_viewer(rrd: Path, signum: int) -> None:
         proc.send_signal(signum)
         code = proc.wait(timeout=STOP_TIMEOUT_S)
     finally:
-        if proc.poll() is None:
+        if proc.poll() is None:   # the test failed: leave no viewer running behind it
+            left = _descendants(proc.pid)
             proc.kill()
             proc.wait()
+            for pid in left:
+                with contextlib.suppress(ProcessLookupError):
+                    os.kill(pid, signal.SIGKILL)
     # Ctrl-C ends as KeyboardInterrupt does in the CLI (exit 130); TERM and HUP as the signal
     assert code == (130 if signum == signal.SIGINT else -signum)
     assert not [pid for pid in started if _alive(pid)]
