@@ -106,37 +106,52 @@ def _verdict(r: dict[str, Any], target: float | None) -> str:
 
 
 def picture(results: dict[str, Any], path: Path) -> None:
-    """The results as a PNG: per scenario, wall seconds per simulated minute split by where they
-    go, against raw mj_step; and the cost per simulated minute as the parts in the system grow."""
+    """The results as a PNG: per scenario, CPU seconds per simulated minute split by where they
+    go (the wall split scaled by CPU over wall, as the table's CPU figures are), against raw
+    mj_step; and, with the parts and machines sweeps, the cost per simulated minute as they grow."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, (ax, bx, cx) = plt.subplots(1, 3, figsize=(15, 4.2), width_ratios=(1.3, 1, 0.8))
+    sweeps = bool(results["parts_sweep"] or results["machines_sweep"])
+    if sweeps:
+        fig, (ax, bx, cx) = plt.subplots(1, 3, figsize=(15, 4.6), width_ratios=(1.3, 1, 0.8))
+    else:   # --runs-only or a merge of shifts: the runs alone
+        fig, ax = plt.subplots(figsize=(9, 4.6))
     parts = ("physics", "controllers", "signals", "recording", "loop")
     colours = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:gray")
     runs = results["runs"]
     names = [r["scenario"] for r in runs]
     bottom = [0.0] * len(runs)
     for key, colour in zip(parts, colours):
-        vals = [60.0 * r["split_s"][key] / r["sim_s"] for r in runs]
+        vals = [60.0 * r["split_s"][key] * r.get("cpu_over_wall", 1.0) / r["sim_s"] for r in runs]
         ax.bar(names, vals, bottom=bottom, color=colour, label=key)
         bottom = [b + v for b, v in zip(bottom, vals)]
     # Raw mj_step for the same work: the bar over the loop/raw ratio timed on the same steps.
-    raw = [top / r["loop_over_raw"] if r.get("loop_over_raw") else top for r, top in zip(runs, bottom)]
-    ax.scatter(names, raw, marker="_", s=900, color="black", zorder=3,
-               label="raw mj_step, same steps")
+    # (none for a run cut short before its replay).
+    replayed = [(n, top / r["loop_over_raw"]) for n, r, top in zip(names, runs, bottom)
+                if r.get("loop_over_raw")]
+    ax.scatter([n for n, _ in replayed], [y for _, y in replayed], marker="_", s=900,
+               color="black", zorder=3, label="raw mj_step, same steps")
     for x, (r, top) in enumerate(zip(runs, bottom)):
-        ax.annotate(f"RTF {r['rtf']:.0f}", (x, top), ha="center", va="bottom")
+        ax.annotate(f"RTF {r.get('rtf_cpu', r['rtf']):.1f}", (x, top), ha="center", va="bottom",
+                    fontsize=8)
     for x, r in enumerate(runs):   # each cell's target real-time factor
         target = results["targets"]["rtf_by_scenario"].get(r["scenario"])
         if target is not None:
             ax.plot([x - 0.4, x + 0.4], [60.0 / target] * 2, color="tab:purple", ls="--", lw=1,
                     label="target" if x == 0 else None)
-    ax.set_ylabel("wall s per simulated minute")
-    ax.set_title(f"where the time goes ({'shift' if not results['extrapolated'] else 'slice'} of "
+    ax.set_ylabel("CPU s per simulated minute")
+    ax.tick_params(axis="x", labelrotation=25, labelsize=8)
+    short = any(r["sim_s"] < SHIFT_S - 1.0 for r in runs)
+    ax.set_title(f"where the time goes ({'runs of up to' if short else 'shifts of'} "
                  f"{results['slice_s']:g} s)")
     ax.set_ylim(0.0, 1.7 * max(bottom))   # room for the legend above the bars
     ax.legend(fontsize=8, loc="upper left", ncol=2)
+    if not sweeps:
+        fig.tight_layout()
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        return
     _cost_panel(bx, results["parts_sweep"], "parts",
                 "parts in the system (belt queue, arrivals every 2 s)", "cost as the work grows",
                 log=True)
