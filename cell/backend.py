@@ -106,6 +106,9 @@ def _local_map(fn: Callable[[Any], Any], tasks: Sequence[Any], workers: int) -> 
             proc.terminate()
         for proc in procs:
             proc.join(WORKER_JOIN_TIMEOUT_S)
+            if proc.is_alive():   # deaf to SIGTERM or slow on a loaded machine
+                proc.kill()
+                proc.join()
         raise
     pool.shutdown(wait=True)
 
