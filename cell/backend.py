@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import multiprocessing as mp
+import signal
 import socket
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Callable, Iterator, Sequence
@@ -88,8 +89,16 @@ def _local_map(fn: Callable[[Any], Any], tasks: Sequence[Any], workers: int) -> 
             yield fn(t)
         return
     ctx = mp.get_context("fork" if "fork" in mp.get_all_start_methods() else "spawn")
-    pool = cf.ProcessPoolExecutor(workers, mp_context=ctx)
-    futures = [pool.submit(fn, t) for t in tasks]
+    # The workers fork in `submit`, with SIGTERM and SIGINT blocked: one that came before a
+    # worker's initializer set its own handlers would find the parent's (a KeyboardInterrupt).
+    # The parent takes a signal that came meanwhile when its mask is restored.
+    stopping = {signal.SIGTERM, signal.SIGINT}
+    mask = signal.pthread_sigmask(signal.SIG_BLOCK, stopping)
+    try:
+        pool = cf.ProcessPoolExecutor(workers, mp_context=ctx, initializer=_worker_signals)
+        futures = [pool.submit(fn, t) for t in tasks]
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, mask)
     try:
         for done, future in enumerate(cf.as_completed(futures)):
             try:
@@ -111,6 +120,16 @@ def _local_map(fn: Callable[[Any], Any], tasks: Sequence[Any], workers: int) -> 
                 proc.join()
         raise
     pool.shutdown(wait=True)
+
+
+def _worker_signals() -> None:
+    """A pool worker's signals: SIGTERM stops it (a forked worker inherits the sweep's handler,
+    which turns SIGTERM into KeyboardInterrupt: the pool's task loop would catch that as the task's
+    error and the worker would live on), and Ctrl-C, which the terminal sends to the whole process
+    group, is left to the parent, which stops the workers itself."""
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGTERM, signal.SIGINT})
 
 
 def _ray_map(fn: Callable[[Any], Any], tasks: Sequence[Any], workers: int,

@@ -5,6 +5,7 @@ with its error while the others run as single runs do, exit 2 after every output
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import io
 import json
@@ -20,7 +21,7 @@ import pytest
 
 import cell
 from cell import backend, sweep
-from cell.batch_console import Progress
+from cell.batch_console import Progress, terminate_as_interrupt
 from cell.cli import main
 from cell.errors import CellError
 from cell.runner import run_scenario
@@ -172,15 +173,22 @@ def test_a_sweep_stopped_by_sigterm_says_how_to_resume(tmp_path: Path) -> None:
     assert 1 <= len(rows) < 4 and all(r["error"] is None for r in rows)
 
 
-def test_a_batch_stopped_early_stops_its_workers() -> None:
+@pytest.mark.parametrize("sweep_handler", [False, True])
+def test_a_batch_stopped_early_stops_its_workers(sweep_handler: bool) -> None:
     """The local pool's generator closed after the first result (as Ctrl-C or SIGTERM in the
-    sweep closes it): the workers busy with the other tasks are stopped, not left running."""
-    before = set(mp.active_children())
-    runs = backend.run_tasks(time.sleep, [0.0, 60.0, 60.0], 2)
-    assert next(runs) is None
-    assert len(set(mp.active_children()) - before) == 2
-    runs.close()
+    sweep closes it): the workers busy with the other tasks are stopped by SIGTERM, not left
+    running, also when they were forked under the sweep's SIGTERM handler (which raises
+    KeyboardInterrupt, and a worker's task loop would catch that and go on)."""
+    with terminate_as_interrupt() if sweep_handler else contextlib.nullcontext():
+        assert (signal.getsignal(signal.SIGTERM) != signal.SIG_DFL) == sweep_handler
+        before = set(mp.active_children())
+        runs = backend.run_tasks(time.sleep, [0.0, 60.0, 60.0], 2)
+        assert next(runs) is None
+        workers = set(mp.active_children()) - before
+        assert len(workers) == 2
+        runs.close()
     assert set(mp.active_children()) - before == set()
+    assert sorted(w.exitcode for w in workers) == [-signal.SIGTERM] * 2
 
 
 @pytest.mark.parametrize("tail, run_again", [
