@@ -20,8 +20,9 @@ For the default scenario, the double-gripper one, the two-machine cell, the mobi
 - the ratio of the full loop to raw mj_step on the same model with the same state (the JSON's
   `loop_over_raw`, kept for scripts; the table no longer shows it): a second run (replay) copies the state before every physics call into a shadow MjData and times mj_step on
   the copy; the real run then steps the original, so the timed steps start from exactly the loop's
-  states and controls; the loop's own time is that run's wall time less the copies and the raw
-  steps, over the same simulated slice;
+  states and controls (`last_state_identical`: the last call's raw step on the copy equals the
+  loop's own step, bit for bit); the loop's own time is that run's wall time less the copies and
+  the raw steps, over the same simulated slice;
 - the cost as the work grows: 1 and 2 machining centres served by the one robot (scenarios
   robot_centred, robot_centred_2mc; why not 4, nor 3, is said in the output), and 10, 50 and 200
   parts in the system (a part pool of that size,
@@ -60,6 +61,7 @@ from pathlib import Path
 from typing import Any, Callable, Iterator
 
 import mujoco
+import numpy as np
 from rich.console import Console
 
 from cell.runner import build_cell, scenario_with
@@ -214,6 +216,7 @@ def _replay(name: str, sim_s: float) -> dict[str, Any]:
     cell = build_cell(sc)
     m, sim = cell.plant.m, cell.sim
     shadow = mujoco.MjData(m)
+    after = np.empty_like(cell.plant.d.qpos)   # the loop's own state after its last step
     raw, copy = [0.0], [0.0]
     per_step: list[float] = []    # raw s per step of each call
     clock = time.perf_counter
@@ -228,12 +231,17 @@ def _replay(name: str, sim_s: float) -> dict[str, Any]:
         raw[0] += w2 - w1
         per_step.append((w2 - w1) / nstep)
         mujoco.mj_step(model, data, nstep=nstep)
+        w3 = clock()
+        np.copyto(after, data.qpos)
+        copy[0] += clock() - w3
 
     sim.step_fn = step
     w = clock()
     sim.advance(sim_s)
     wall = clock() - w
-    same = bool((shadow.qpos == cell.plant.d.qpos).all())
+    # The raw step of the last call's copy against the loop's own step of it, bit for bit (the
+    # state at the end of the slice would differ wherever the loop coasted or moved a twin since).
+    same = bool((shadow.qpos == after).all())
     # The loop's own run of the same steps: everything but the shadow's copy and raw step.
     loop_s = wall - copy[0] - raw[0]
     stepped = sim.steps - (sim.quiet.skipped_steps if sim.quiet is not None else 0)
