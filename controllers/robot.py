@@ -24,6 +24,7 @@ within their ratings; `load_log` keeps the worst result per job and move of the 
 
 from __future__ import annotations
 
+import math
 from typing import Any, Protocol
 
 import numpy as np
@@ -141,10 +142,15 @@ class RobotController:
         self._zone_q: list[float] | None = None     # joints the cached zone flags are for
         self._zone_flags: dict[str, bool] = {}
         # Skip FK while no point can have reached a zone face (see `in_zones`); False: FK on
-        # every change of the measured joints beyond status_q_tol_rad.
-        self.zone_bound = not any(lk.prismatic for lk in robot.links)   # revolute joints only
+        # every change of the measured joints beyond status_q_tol_rad (a prismatic joint
+        # without limits, e.g. a rail of unknown travel, has no bound).
         self._zone_margin_m = -np.inf
-        self._zone_reach_m = robot.axis_reach_bound_m(self.planner._tcp_offsets).tolist()
+        try:
+            self._zone_reach_m = robot.axis_reach_bound_m(self.planner._tcp_offsets).tolist()
+            self.zone_bound = True
+        except ValueError:
+            self._zone_reach_m = [math.inf] * robot.n
+            self.zone_bound = False
         self._q_home_list = self.q_home.tolist()
         self._home_q: list[float] | None = None     # joints the cached at_home flag is for
         self._home_flag = False
@@ -339,9 +345,9 @@ class RobotController:
         FK runs only when a flag could have changed. With the points computed at joints q0 at
         least `margin` (m) from every zone face (inside or out, measured per axis), a point at
         joints q has moved at most sum_i |q_i - q0_i| R_i (m), R_i bounding the distance of every
-        point from joint axis i (`DHRobot.axis_reach_bound_m`, integrated along the straight line
-        from q0 to q in joint space): while that stays below the margin no point can have
-        crossed a face, and the flags are those at q0, exactly.
+        point from revolute axis i, 1 for a slide (`DHRobot.axis_reach_bound_m`, integrated along
+        the straight line from q0 to q in joint space): while that stays below the margin no
+        point can have crossed a face, and the flags are those at q0, exactly.
         """
         if not self.zones:
             return {}

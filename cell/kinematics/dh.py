@@ -160,18 +160,30 @@ class DHRobot:
         self._length_scale = self._characteristic_length()
 
     def axis_reach_bound_m(self, offsets: ArrayLike) -> NDArray[np.float64]:
-        """Per joint i, an upper bound R_i on the distance from its axis to any of the points
-        `offsets` (k, 3) given in frame n (e.g. the flange origin and the TCPs), any configuration.
+        """Per joint i, an upper bound R_i on how far any of the points `offsets` (k, 3) given in
+        frame n (e.g. the flange origin and the TCPs) moves per unit of joint i, any configuration.
 
-        Axis i is z of frame i-1 through that frame's origin; links i..n and the offset lead from
-        there to the point, each link displacing by sqrt(a^2 + d^2) <= |a| + |d|, so
-        R_i = sum_{j >= i} (|a_j| + |d_j|) + max |offset|. A point then moves at most
-        sum_i |dq_i| R_i when the (revolute) joints move by dq.
+        A revolute axis i is z of frame i-1 through that frame's origin; links i..n and the
+        offset lead from there to the point, each link displacing by sqrt(a^2 + d^2) <= |a| + |d|
+        (a prismatic link by at most |a| + max |d + q| over its joint limits), so
+        R_i = sum_{j >= i} (|a_j| + |d_j|) + max |offset|, m per rad. A prismatic joint moves every
+        point by its own travel: R_i = 1, m per m. A point then moves at most sum_i |dq_i| R_i
+        when the joints move by dq. A prismatic joint without limits has no bound: ValueError.
         """
         pts = np.asarray(offsets, dtype=float).reshape(-1, 3)
         tool = float(np.max(np.linalg.norm(pts, axis=1))) if len(pts) else 0.0
-        lengths = np.array([abs(lk.a) + abs(lk.d) for lk in self.links])
-        return np.cumsum(lengths[::-1])[::-1] + tool
+        lengths = np.empty(self.n)
+        for i, lk in enumerate(self.links):
+            if not lk.prismatic:
+                lengths[i] = abs(lk.a) + abs(lk.d)
+                continue
+            if self.qlim is None or not np.all(np.isfinite(self.qlim[i])):
+                raise ValueError(f"{self.name}: prismatic joint {i + 1} has no limits, so no "
+                                 "reach bound")
+            lengths[i] = abs(lk.a) + float(np.max(np.abs(lk.d + self.qlim[i])))
+        R = np.cumsum(lengths[::-1])[::-1] + tool
+        R[self._prismatic] = 1.0
+        return R
 
     # ----------------------------------------------------------------------------- copies
     def with_tool(self, tool: ArrayLike) -> DHRobot:
