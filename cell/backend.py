@@ -38,6 +38,8 @@ RAY_OBJECT_STORE_BYTES = 150 * 1024 * 1024
 # How long to try a TCP connection to --address before saying it cannot be reached, s (Ray's own
 # client keeps retrying for minutes).
 CONNECT_TIMEOUT_S = 5.0
+# The signals that stop a batch: blocked while the local pool's workers fork, each worker's own.
+STOP_SIGNALS = frozenset({signal.SIGTERM, signal.SIGINT})
 # How long to wait for a worker process told to stop (SIGTERM) to exit, s.
 WORKER_JOIN_TIMEOUT_S = 5.0
 
@@ -92,8 +94,7 @@ def _local_map(fn: Callable[[Any], Any], tasks: Sequence[Any], workers: int) -> 
     # The workers fork in `submit`, with SIGTERM and SIGINT blocked: one that came before a
     # worker's initializer set its own handlers would find the parent's (a KeyboardInterrupt).
     # The parent takes a signal that came meanwhile when its mask is restored.
-    stopping = {signal.SIGTERM, signal.SIGINT}
-    mask = signal.pthread_sigmask(signal.SIG_BLOCK, stopping)
+    mask = signal.pthread_sigmask(signal.SIG_BLOCK, STOP_SIGNALS)
     try:
         pool = cf.ProcessPoolExecutor(workers, mp_context=ctx, initializer=_worker_signals)
         futures = [pool.submit(fn, t) for t in tasks]
@@ -129,7 +130,7 @@ def _worker_signals() -> None:
     group, is left to the parent, which stops the workers itself."""
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGTERM, signal.SIGINT})
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, STOP_SIGNALS)
 
 
 def _ray_map(fn: Callable[[Any], Any], tasks: Sequence[Any], workers: int,
