@@ -187,8 +187,22 @@ def test_a_batch_stopped_early_stops_its_workers(sweep_handler: bool) -> None:
         workers = set(mp.active_children()) - before
         assert len(workers) == 2
         runs.close()
-    assert set(mp.active_children()) - before == set()
-    assert sorted(w.exitcode for w in workers) == [-signal.SIGTERM] * 2
+    # Stopped means not running by the kernel's account: gone, or a zombie awaiting its reaping.
+    # (multiprocessing's own account cannot tell a worker reaped by someone else in the process,
+    # which the whole suite's run has shown once, from one still running.)
+    assert [w.pid for w in workers if _running(w.pid)] == []
+    # Died of SIGTERM, where multiprocessing reaped it (else it is gone from the process table).
+    assert all(w.exitcode == -signal.SIGTERM for w in workers if w.exitcode is not None)
+    assert all(w.exitcode is not None or not Path(f"/proc/{w.pid}").exists() for w in workers)
+
+
+def _running(pid: int) -> bool:
+    """Whether process `pid` exists and is not a zombie (Linux's /proc/PID/stat state)."""
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+    except FileNotFoundError:
+        return False
+    return stat[stat.rindex(")") + 2] not in "ZX"
 
 
 @pytest.mark.parametrize("tail, run_again", [
