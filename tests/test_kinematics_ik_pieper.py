@@ -180,6 +180,18 @@ def test_joint_range_over_two_pi_uses_the_equivalent_nearest_q_near() -> None:
     assert any(np.allclose(s, q - np.array([0, 0, 0, 0, 0, 2 * math.pi]), atol=1e-9) for s in robot.ik(T))
 
 
+def test_a_base_or_tool_changed_in_place_is_solved_for() -> None:
+    """The solver keeps the inverses of the base and tool; changing them in place (a robot
+    moved on its floor plate, a new tool length) must change the answer with them."""
+    robot = arm6_robot(base=BASE, tool=TOOL)
+    q = np.array([0.3, -0.4, 0.7, 0.2, 0.9, -0.5])
+    robot.ik(robot.fk(q), q_near=q)
+    robot.base[:3, 3] += (0.05, -0.02, 0.01)
+    robot.tool[:3, 3] += (0.0, 0.0, 0.03)
+    T = robot.fk(q)
+    assert np.allclose(robot.ik(T, q_near=q)[0], q, atol=1e-9)
+
+
 @pytest.mark.parametrize(
     "robot",
     [

@@ -33,6 +33,7 @@ _WRIST_SINGULAR_SIN = 1e-10
 # Two solutions closer than this (rad, max norm) are the same branch.
 _SAME_SOLUTION_RAD = 1e-9
 _TWO_PI = 2.0 * math.pi
+_SHIFTS = tuple(_TWO_PI * k for k in range(-2, 3))
 
 
 class NoClosedFormError(CellError):
@@ -55,6 +56,8 @@ class _Pieper:
     beta: float  # theta3 = psi + beta, beta = atan2(s3 d4, a3)
     offsets: NDArray[np.float64]
     c6_inv: NDArray[np.float64]
+    offset_list: tuple[float, ...]                 # the offsets as floats
+    cos_sin_alpha: tuple[tuple[float, float], ...]  # (cos alpha_i, sin alpha_i) of links 1-3
 
 
 def _sign_of_right_angle(alpha: float, joint: int, name: str) -> float:
@@ -97,6 +100,8 @@ def _pieper_constants(robot: DHRobot) -> _Pieper:
         beta=math.atan2(s3 * L[3].d, L[2].a),
         offsets=np.array([lk.offset for lk in L]),
         c6_inv=inv_transform(c6),
+        offset_list=tuple(float(lk.offset) for lk in L),
+        cos_sin_alpha=tuple((float(np.cos(lk.alpha)), float(np.sin(lk.alpha))) for lk in L[:3]),
     )
 
 
@@ -106,15 +111,6 @@ def _constants(robot: DHRobot) -> _Pieper:
         cached = _pieper_constants(robot)
         robot._pieper_constants = cached  # type: ignore[attr-defined]
     return cached
-
-
-def _rz(theta: float) -> NDArray[np.float64]:
-    c, s = math.cos(theta), math.sin(theta)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
-def _rx_quarter(sign: float) -> NDArray[np.float64]:
-    return np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -sign], [0.0, sign, 0.0]])
 
 
 def _arm_solutions(
@@ -152,24 +148,48 @@ def _arm_solutions(
 
 
 def _wrist_solutions(
-    k: _Pieper, R36: NDArray[np.float64], theta4_hint: float
+    k: _Pieper, R36: list[list[float]], theta4_hint: float
 ) -> list[tuple[float, float, float]]:
-    """(theta4, theta5, theta6) with Rz(t4) Rx(s4 pi/2) Rz(t5) Rx(s5 pi/2) Rz(t6) = R36."""
-    # Third column of that product: (s5 sin t5 cos t4, s5 sin t5 sin t4, -s4 s5 cos t5).
-    c5 = -k.s4 * k.s5 * R36[2, 2]
-    s5_abs = math.hypot(R36[0, 2], R36[1, 2])
+    """(theta4, theta5, theta6) with Rz(t4) Rx(s4 pi/2) Rz(t5) Rx(s5 pi/2) Rz(t6) = R36.
+
+    Rz(t) Rx(s pi/2) = [[c, 0, s sin t], [sin t, 0, -s c], [0, s, 0]] =: A(t, s), so the third
+    column of A4 A5 is (s5 sin t5 cos t4, s5 sin t5 sin t4, -s4 s5 cos t5), and Rz(t6) =
+    (A4 A5)^T R36 has first column (A5^T w) with w = A4^T R36[:, 0]: cos t6 = cos t5 w0 +
+    sin t5 w1, sin t6 = s5 w2.
+    """
+    c5 = -k.s4 * k.s5 * R36[2][2]
+    s5_abs = math.hypot(R36[0][2], R36[1][2])
     if s5_abs < _WRIST_SINGULAR_SIN:
         candidates = [(theta4_hint, math.atan2(0.0, c5))]
     else:
         candidates = []
         for eps in (1.0, -1.0):
-            t4 = math.atan2(k.s5 * eps * R36[1, 2], k.s5 * eps * R36[0, 2])
+            t4 = math.atan2(k.s5 * eps * R36[1][2], k.s5 * eps * R36[0][2])
             candidates.append((t4, math.atan2(eps * s5_abs, c5)))
+    r0, r1, r2 = R36[0][0], R36[1][0], R36[2][0]
     out = []
     for t4, t5 in candidates:
-        rest = (_rz(t4) @ _rx_quarter(k.s4) @ _rz(t5) @ _rx_quarter(k.s5)).T @ R36
-        out.append((t4, t5, math.atan2(rest[1, 0], rest[0, 0])))
+        c4, sn4 = math.cos(t4), math.sin(t4)
+        w0, w1, w2 = c4 * r0 + sn4 * r1, k.s4 * r2, k.s4 * (sn4 * r0 - c4 * r1)
+        out.append((t4, t5, math.atan2(k.s5 * w2, math.cos(t5) * w0 + math.sin(t5) * w1)))
     return out
+
+
+def _r03(k: _Pieper, t1: float, t2: float, t3: float) -> tuple[tuple[float, ...], ...]:
+    """R03 = Rz(theta1) Rx(alpha1) Rz(theta2) Rx(alpha2) Rz(theta3) Rx(alpha3), as DHLink.transform
+    builds each link's rotation (theta including the offset)."""
+    R = None
+    for theta, (ca, sa) in zip((t1, t2, t3), k.cos_sin_alpha):
+        ct, st = math.cos(theta), math.sin(theta)
+        a01, a02, a11, a12 = -st * ca, st * sa, ct * ca, -ct * sa
+        if R is None:
+            R = ((ct, a01, a02), (st, a11, a12), (0.0, sa, ca))
+            continue
+        (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R
+        R = ((r00 * ct + r01 * st, r00 * a01 + r01 * a11 + r02 * sa, r00 * a02 + r01 * a12 + r02 * ca),
+             (r10 * ct + r11 * st, r10 * a01 + r11 * a11 + r12 * sa, r10 * a02 + r11 * a12 + r12 * ca),
+             (r20 * ct + r21 * st, r20 * a01 + r21 * a11 + r22 * sa, r20 * a02 + r21 * a12 + r22 * ca))
+    return R  # type: ignore[return-value]
 
 
 def _wrap(angle: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -177,31 +197,58 @@ def _wrap(angle: NDArray[np.float64]) -> NDArray[np.float64]:
     return (angle + math.pi) % _TWO_PI - math.pi
 
 
-def _place(
-    raw: NDArray[np.float64], ref: NDArray[np.float64], qlim: NDArray[np.float64] | None
-) -> NDArray[np.float64]:
-    """Per joint, the 2 pi equivalent of each row of raw nearest ref inside qlim; rows outside dropped."""
+def _place(raw: list[list[float]], ref: list[float],
+           qlim: list[list[float]] | None) -> list[list[float]]:
+    """Per joint, the 2 pi equivalent of each row of raw nearest ref inside qlim (the first of
+    equally near ones); rows with a joint that has none are dropped."""
     if qlim is None:
-        return raw + _TWO_PI * np.round((ref - raw) / _TWO_PI)
-    lo, hi = qlim[:, 0], qlim[:, 1]
-    # Candidates raw + 2 pi k, k = -2..2 covers joint ranges up to 4 pi (e.g. +-360 deg).
-    shifts = _TWO_PI * np.arange(-2, 3)[:, None, None]
-    cand = raw[None, :, :] + shifts  # (5, m, 6)
-    inside = (cand >= lo - 1e-12) & (cand <= hi + 1e-12)
-    cost = np.where(inside, np.abs(cand - ref), np.inf)
-    best = np.argmin(cost, axis=0)  # (m, 6)
-    placed = np.take_along_axis(cand, best[None], axis=0)[0]
-    ok = np.all(np.isfinite(np.take_along_axis(cost, best[None], axis=0)[0]), axis=1)
-    return np.clip(placed[ok], lo, hi)
+        return [[a + _TWO_PI * round((r - a) / _TWO_PI) for a, r in zip(row, ref)] for row in raw]
+    out = []
+    for row in raw:
+        placed = []
+        for a, r, (lo, hi) in zip(row, ref, qlim):
+            k = round((r - a) / _TWO_PI)
+            best = a + _TWO_PI * k
+            # The nearest equivalent when it is inside the limits; else the nearest inside among
+            # a + 2 pi k, k = -2..2 (covers joint ranges up to 4 pi, e.g. +-360 deg).
+            if not (-2 <= k <= 2 and lo - 1e-12 <= best <= hi + 1e-12):
+                cost = math.inf
+                for shift in _SHIFTS:
+                    c = a + shift
+                    if lo - 1e-12 <= c <= hi + 1e-12 and abs(c - r) < cost:
+                        best, cost = c, abs(c - r)
+                if cost == math.inf:
+                    break
+            placed.append(lo if best < lo else hi if best > hi else best)
+        else:
+            out.append(placed)
+    return out
 
 
-def _distinct(q: NDArray[np.float64]) -> NDArray[np.float64]:
+def _distinct(q: list[list[float]]) -> list[list[float]]:
     """Rows of q that differ (modulo 2 pi) from every earlier row by more than _SAME_SOLUTION_RAD."""
-    if len(q) < 2:
-        return q
-    diff = np.max(np.abs(_wrap(q[:, None, :] - q[None, :, :])), axis=2)
-    earlier_same = np.tril(diff < _SAME_SOLUTION_RAD, k=-1)
-    return q[~earlier_same.any(axis=1)]
+    pi = math.pi
+    out = []
+    for i, row in enumerate(q):
+        for earlier in q[:i]:
+            for a, b in zip(row, earlier):
+                if abs((a - b + pi) % _TWO_PI - pi) >= _SAME_SOLUTION_RAD:
+                    break
+            else:
+                break      # the same as an earlier row in every joint
+        else:
+            out.append(row)
+    return out
+
+
+def _frame_inverses(robot: DHRobot) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """inv(base) and inv(tool) of the robot, kept while its base and tool stay the same."""
+    key = robot.base.tobytes() + robot.tool.tobytes()
+    cached = getattr(robot, "_pieper_frames", None)
+    if cached is None or cached[0] != key:
+        cached = (key, inv_transform(robot.base), inv_transform(robot.tool))
+        robot._pieper_frames = cached  # type: ignore[attr-defined]
+    return cached[1], cached[2]
 
 
 def ik_pieper(robot: DHRobot, T: ArrayLike, q_near: ArrayLike | None = None) -> list[NDArray[np.float64]]:
@@ -212,35 +259,40 @@ def ik_pieper(robot: DHRobot, T: ArrayLike, q_near: ArrayLike | None = None) -> 
     wrist solution instead of two, keeping q4 = q_near[3]. Raises UnreachableError when the wrist centre is
     out of reach (message: by how many metres) or when every solution violates qlim, and
     NoClosedFormError when the DH table is not of this kind.
+
+    One pose at a time in plain floats (`math`): a tracking servo solves one at every path update.
     """
     k = _constants(robot)
     ref = np.zeros(6) if q_near is None else np.asarray(q_near, dtype=float)
     if ref.shape != (6,):
         raise ValueError(f"{robot.name}: q_near must have shape (6,), got {ref.shape}")
-    T = np.asarray(T, dtype=float)
-    M = inv_transform(robot.base) @ T @ inv_transform(robot.tool) @ k.c6_inv
-    p_wrist = M[:3, 3]
-    arms, shortfall = _arm_solutions(k, p_wrist, float(ref[0] + k.offsets[0]))
+    base_inv, tool_inv = _frame_inverses(robot)
+    M = (base_inv @ np.asarray(T, dtype=float) @ tool_inv @ k.c6_inv).tolist()
+    p_wrist = (M[0][3], M[1][3], M[2][3])
+    off = k.offset_list
+    ref_l = ref.tolist()
+    arms, shortfall = _arm_solutions(k, p_wrist, ref_l[0] + off[0])
     if not arms:
         raise UnreachableError(
             f"{robot.name}: pose out of reach by {shortfall:.6f} m (wrist centre at "
             f"{np.round(p_wrist, 4).tolist()} m in frame 0)"
         )
-    L = k.links
-    raw_rows: list[tuple[float, ...]] = []
+    pi = math.pi
+    raw: list[list[float]] = []
     for t1, t2, t3 in arms:
-        R03 = L[0].transform(t1 - k.offsets[0])[:3, :3] @ L[1].transform(t2 - k.offsets[1])[:3, :3]
-        R03 = R03 @ L[2].transform(t3 - k.offsets[2])[:3, :3]
-        R36 = R03.T @ M[:3, :3]
-        for t4, t5, t6 in _wrist_solutions(k, R36, float(ref[3] + k.offsets[3])):
-            raw_rows.append((t1, t2, t3, t4, t5, t6))
-    raw = _wrap(np.array(raw_rows) - k.offsets)
-    placed = _distinct(_place(raw, ref, robot.qlim))
-    if len(placed) == 0:
+        R03 = _r03(k, (t1 - off[0]) + off[0], (t2 - off[1]) + off[1], (t3 - off[2]) + off[2])
+        R36 = [[c0 * m0 + c1 * m1 + c2 * m2 for m0, m1, m2 in zip(M[0][:3], M[1][:3], M[2][:3])]
+               for c0, c1, c2 in zip(*R03)]     # R03^T R06
+        for t4, t5, t6 in _wrist_solutions(k, R36, ref_l[3] + off[3]):
+            raw.append([(t - o + pi) % _TWO_PI - pi
+                        for t, o in zip((t1, t2, t3, t4, t5, t6), off)])
+    qlim = None if robot.qlim is None else robot.qlim.tolist()
+    placed = _distinct(_place(raw, ref_l, qlim))
+    if not placed:
         raise UnreachableError(
             f"{robot.name}: pose within reach but all {len(raw)} closed-form solutions violate the "
             f"joint limits (first: {np.round(np.degrees(raw[0]), 2).tolist()} deg)"
         )
-    order = np.argsort(np.linalg.norm(placed - ref, axis=1), kind="stable")
-    solutions = [placed[i] for i in order]
-    return solutions
+    dist = [math.sqrt(sum((a - r) ** 2 for a, r in zip(row, ref_l))) for row in placed]
+    order = sorted(range(len(placed)), key=dist.__getitem__)
+    return [np.array(placed[i]) for i in order]
