@@ -175,21 +175,25 @@ def _wrist_solutions(
     return out
 
 
+def _link_rotation(theta: float, ca: float, sa: float) -> tuple[tuple[float, ...], ...]:
+    """Rz(theta) Rx(alpha) of a DH link, as DHLink.transform builds its rotation."""
+    ct, st = math.cos(theta), math.sin(theta)
+    return ((ct, -st * ca, st * sa), (st, ct * ca, -ct * sa), (0.0, sa, ca))
+
+
+def _times(A: tuple[tuple[float, ...], ...], B: tuple[tuple[float, ...], ...]
+           ) -> tuple[tuple[float, ...], ...]:
+    """The 3x3 product A B."""
+    (b00, b01, b02), (b10, b11, b12), (b20, b21, b22) = B
+    return tuple([(a0 * b00 + a1 * b10 + a2 * b20, a0 * b01 + a1 * b11 + a2 * b21,
+                   a0 * b02 + a1 * b12 + a2 * b22) for a0, a1, a2 in A])
+
+
 def _r03(k: _Pieper, t1: float, t2: float, t3: float) -> tuple[tuple[float, ...], ...]:
-    """R03 = Rz(theta1) Rx(alpha1) Rz(theta2) Rx(alpha2) Rz(theta3) Rx(alpha3), as DHLink.transform
-    builds each link's rotation (theta including the offset)."""
-    R = None
-    for theta, (ca, sa) in zip((t1, t2, t3), k.cos_sin_alpha):
-        ct, st = math.cos(theta), math.sin(theta)
-        a01, a02, a11, a12 = -st * ca, st * sa, ct * ca, -ct * sa
-        if R is None:
-            R = ((ct, a01, a02), (st, a11, a12), (0.0, sa, ca))
-            continue
-        (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R
-        R = ((r00 * ct + r01 * st, r00 * a01 + r01 * a11 + r02 * sa, r00 * a02 + r01 * a12 + r02 * ca),
-             (r10 * ct + r11 * st, r10 * a01 + r11 * a11 + r12 * sa, r10 * a02 + r11 * a12 + r12 * ca),
-             (r20 * ct + r21 * st, r20 * a01 + r21 * a11 + r22 * sa, r20 * a02 + r21 * a12 + r22 * ca))
-    return R  # type: ignore[return-value]
+    """R03, the rotation of links 1-3 at thetas t1, t2, t3 (offsets included)."""
+    (c1, s1), (c2, s2), (c3, s3) = k.cos_sin_alpha
+    return _times(_times(_link_rotation(t1, c1, s1), _link_rotation(t2, c2, s2)),
+                  _link_rotation(t3, c3, s3))
 
 
 def _wrap(angle: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -280,6 +284,7 @@ def ik_pieper(robot: DHRobot, T: ArrayLike, q_near: ArrayLike | None = None) -> 
     pi = math.pi
     raw: list[list[float]] = []
     for t1, t2, t3 in arms:
+        # theta = (q - offset) + offset, as DHLink.transform forms it (and the path solver)
         R03 = _r03(k, (t1 - off[0]) + off[0], (t2 - off[1]) + off[1], (t3 - off[2]) + off[2])
         R36 = [[c0 * m0 + c1 * m1 + c2 * m2 for m0, m1, m2 in zip(M[0][:3], M[1][:3], M[2][:3])]
                for c0, c1, c2 in zip(*R03)]     # R03^T R06
