@@ -12,7 +12,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from tests.carrier_rig import LoopRig, TimedWork, loop_controllers
+from carrier_rig import LoopRig, TimedWork, loop_controllers
 from cell.devices import carrier_geometry as G
 from cell.devices.carrier_geometry import LoopGeometry
 from cell.sim.blocks.carrier_loop import PartLook

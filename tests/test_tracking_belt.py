@@ -9,7 +9,7 @@ import pytest
 
 from cell.errors import ModelError
 from cell.sim.blocks.tracking_belt import TrackingBeltIO
-from tests.tracking_bench import (BELT_HALF_WIDTH_M, BELT_TOP_M, PART_HALF_M, SCAN_S, SYNC_M,
+from tracking_bench import (BELT_HALF_WIDTH_M, BELT_TOP_M, PART_HALF_M, SCAN_S, SYNC_M,
                                   BenchStation, build_bench)
 from controllers.tracking_window import TrackingWindow
 

@@ -17,7 +17,7 @@ import pytest
 from controllers.tracking_servo import MIN_BLEND_S
 from controllers.tracking_station import DONE
 from controllers.tracking_window import MISSED_NO_FIT, MISSED_WINDOW_END, TrackingWindow
-from tests.tracking_bench import RAIL_LENGTH_M, SCAN_S, BenchStation, build_bench
+from tracking_bench import RAIL_LENGTH_M, SCAN_S, BenchStation, build_bench
 
 DESCENT_S = 2.0 * math.sqrt(0.05 / 2.0)
 
