@@ -24,7 +24,6 @@ within their ratings; `load_log` keeps the worst result per job and move of the 
 
 from __future__ import annotations
 
-import math
 from typing import Any, Protocol
 
 import numpy as np
@@ -36,6 +35,7 @@ from cell.trajectory import DEFAULT_RAMP_PER_S, PathTimeScaler, validate_rate
 from controllers.robot_jobs import Job, check_point, check_program
 from controllers.robot_planner import LoadLog, MotionPlanner, MoveCheck, PlannedMove, PlanningError
 from controllers.robot_waits import MoveInterlocks
+from controllers.robot_zones import ZoneFlags, zone_boxes
 
 # ISO 10218-1:2011, 5.6: reduced speed control, TCP speed at most 250 mm/s.
 REDUCED_SPEED_MPS = 0.25
@@ -49,10 +49,6 @@ IN_POSITION_TOL_RAD = 0.001
 # the last computation, rad: 1e-6 rad moves a point at 1.2 m (flange plus tool) by at most
 # 6 x 1.2 um = 7 um, far below the zone boxes' resolution; a robot at rest costs no FK.
 ZONE_Q_TOL_RAD = 1e-6
-
-
-# Zone margins are shortened by this (m) against rounding in FK and the margin itself.
-ZONE_MARGIN_ROUNDING_M = 1e-9
 
 
 def _max_abs_diff(a: list[float], b: list[float]) -> float:
@@ -91,11 +87,7 @@ class RobotController:
         check_program(self.points, self.jobs, self.tools, home)
         self.home = home
         self.interlocks = MoveInterlocks(mv for job in self.jobs.values() for mv in job.moves)
-        self.zones = {k: (np.asarray(lo, dtype=float), np.asarray(hi, dtype=float))
-                      for k, (lo, hi) in (zones or {}).items()}
-        for zone, (lo, hi) in self.zones.items():
-            if lo.shape != (3,) or hi.shape != (3,) or np.any(lo > hi):
-                raise ScenarioError(f"zone {zone!r}: expected (lo_xyz, hi_xyz) with lo <= hi")
+        self.zones = zone_boxes(zones)
         if not timeout_s > 0.0:
             raise ScenarioError(f"{name}: timeout_s must be > 0, got {timeout_s!r}")
         self.timeout_s = float(timeout_s)
@@ -139,18 +131,8 @@ class RobotController:
         self._sig_zone = tuple((z, f"{p}.in_zone.{z}") for z in self.zones)
         # Recompute zone and home flags when a joint moved more than this (0: on any change).
         self.status_q_tol_rad = ZONE_Q_TOL_RAD
-        self._zone_q: list[float] | None = None     # joints the cached zone flags are for
-        self._zone_flags: dict[str, bool] = {}
-        # Skip FK while no point can have reached a zone face (see `in_zones`); False: FK on
-        # every change of the measured joints beyond status_q_tol_rad (a prismatic joint
-        # without limits, e.g. a rail of unknown travel, has no bound).
-        self._zone_margin_m = -np.inf
-        try:
-            self._zone_reach_m = robot.axis_reach_bound_m(self.planner._tcp_offsets).tolist()
-            self.zone_bound = True
-        except ValueError:
-            self._zone_reach_m = [math.inf] * robot.n
-            self.zone_bound = False
+        self._zone_flags = ZoneFlags(self.zones, robot, self.planner.tcp_points,
+                                     self.planner._tcp_offsets)
         self._q_home_list = self.q_home.tolist()
         self._home_q: list[float] | None = None     # joints the cached at_home flag is for
         self._home_flag = False
@@ -340,39 +322,19 @@ class RobotController:
         return self._home_flag
 
     def in_zones(self) -> dict[str, bool]:
-        """For each zone, whether the flange or any TCP (FK of the measured joints) is inside.
+        """For each zone, whether the flange or any TCP (FK of the measured joints) is inside;
+        FK runs only when a flag could have changed (controllers.robot_zones)."""
+        return self._zone_flags.flags(self.q_measured, self.status_q_tol_rad)
 
-        FK runs only when a flag could have changed. With the points computed at joints q0 at
-        least `margin` (m) from every zone face (inside or out, measured per axis), a point at
-        joints q has moved at most sum_i |q_i - q0_i| R_i (m), R_i bounding the distance of every
-        point from revolute axis i, 1 for a slide (`DHRobot.axis_reach_bound_m`, integrated along
-        the straight line from q0 to q in joint space): while that stays below the margin no
-        point can have crossed a face, and the flags are those at q0, exactly.
-        """
-        if not self.zones:
-            return {}
-        q = self.q_measured
-        last = self._zone_q
-        if last is not None:
-            dq = [abs(a - b) for a, b in zip(q.tolist(), last)]
-            if max(dq) <= self.status_q_tol_rad:
-                return dict(self._zone_flags)
-            if self.zone_bound and sum(d * r for d, r in zip(dq, self._zone_reach_m)) \
-                    < self._zone_margin_m:
-                return dict(self._zone_flags)
-        pts = self.planner.tcp_points(q)
-        self._zone_q = q.tolist()
-        self._zone_flags = {z: bool(np.any(np.all((pts >= lo) & (pts <= hi), axis=1)))
-                            for z, (lo, hi) in self.zones.items()}
-        # Per point and zone, the distance to the nearest face to cross (per axis, an L-infinity
-        # distance, which no Euclidean displacement smaller than it can cover).
-        margin = np.inf
-        for lo, hi in self.zones.values():
-            inside = np.minimum(pts - lo, hi - pts).min(axis=1)      # > 0 inside: to leave
-            outside = np.maximum(lo - pts, pts - hi).max(axis=1)     # > 0 outside: to enter
-            margin = min(margin, float(np.abs(np.where(inside >= 0.0, inside, outside)).min()))
-        self._zone_margin_m = margin - ZONE_MARGIN_ROUNDING_M
-        return dict(self._zone_flags)
+    @property
+    def zone_bound(self) -> bool:
+        """Whether FK is skipped while no point can have reached a zone face (False for a
+        robot with a slide without limits); settable, False forcing FK on every change."""
+        return self._zone_flags.bound
+
+    @zone_bound.setter
+    def zone_bound(self, value: bool) -> None:
+        self._zone_flags.bound = bool(value)
 
     @property
     def moving(self) -> bool:
