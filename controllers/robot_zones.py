@@ -24,7 +24,8 @@ from cell.kinematics.dh import DHRobot
 ZONE_MARGIN_ROUNDING_M = 1e-9
 
 
-def zone_boxes(zones: dict[str, tuple[object, object]] | None) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+def zone_boxes(zones: dict[str, tuple[object, object]] | None
+               ) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """The zones as (lo, hi) arrays, each checked to be two points with lo <= hi."""
     boxes = {k: (np.asarray(lo, dtype=float), np.asarray(hi, dtype=float))
              for k, (lo, hi) in (zones or {}).items()}
